@@ -1,0 +1,79 @@
+//! # rayhit
+//!
+//! Ray–object intersection for microcontrollers: `no_std`, no allocator, f32,
+//! every query with a fixed memory and time budget, and every intersector
+//! measured against an f64 reference.
+//!
+//! - **Right**: no false misses on far, tiny or grazing objects. Each
+//!   intersector removes the f32 cancellations of its textbook form and
+//!   reports a conservative bound on its hit point's error.
+//! - **Small and fast**: a few dozen f32 operations a query; each family of
+//!   surfaces is a cargo feature, so firmware compiles only what it names.
+//! - **Predictable**: no panics, no heap, constant worst-case time for closed
+//!   forms, and no fused multiply-add, so x86_64, a Cortex-M4F and a
+//!   soft-float Cortex-M0 return the same bits.
+//!
+//! ## Quick start
+//!
+//! ```
+//! use rayhit::{Interval, Plane, Ray, Sphere, Surface, glam::Vec3};
+//!
+//! let ball = Sphere::new(Vec3::new(0.0, 1.0, 0.0), 1.0)?;
+//! let floor = Plane::new(0.0, 1.0, 0.0, 0.0)?;
+//! let ray = Ray::new(Vec3::new(0.0, 1.0, -5.0), Vec3::new(0.0, -0.1, 1.0))?;
+//!
+//! let hit = ball.closest_hit(&ray, Interval::POSITIVE).expect("aimed at the ball");
+//! assert!(hit.entering && (hit.normal.length() - 1.0).abs() < 1e-6);
+//!
+//! // A shadow ray towards a light, started off the surface by the hit's own
+//! // error bound so that it cannot hit the ball again at t ≈ 0.
+//! let light = Vec3::new(0.0, 10.0, -10.0);
+//! let origin = hit.offset_origin(&ray, light - hit.point(&ray));
+//! let shadow = Ray::new(origin, light - origin)?;
+//! let lit = !ball.any_hit(&shadow, Interval::new(0.0, (light - origin).length()))
+//!     && !floor.any_hit(&shadow, Interval::new(0.0, (light - origin).length()));
+//! assert!(lit);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## Features
+//!
+//! | feature | default | what it adds |
+//! |---|---|---|
+//! | `sphere` | yes | [`Sphere`] |
+//! | `plane` | yes | [`Plane`] (and its half-space) |
+//! | `micromath` | no | the approximate backend `math::Fast`, for explicit use |
+//! | `fast-math` | no | makes `math::Fast` the default backend |
+//! | `defmt` | no | `defmt::Format` for every public type |
+//!
+//! ## The contract of every query
+//!
+//! - Constructors validate: non-finite values, zero directions and normals,
+//!   non-positive radii and coordinates beyond [`MAX_COORD`] are typed errors
+//!   naming the field, so a query on validated data cannot fail.
+//! - A query takes an explicit open [`Interval`] of t and never panics, never
+//!   returns NaN, and returns a unit normal ([`normal_tolerance`]).
+//! - A [`Hit`] carries t, the outward normal, whether the ray entered, and a
+//!   conservative bound on the distance of `ray.at(t)` from the surface.
+//! - A [`Solid`] also answers its [`Spans`] along the ray, into a list of
+//!   fixed capacity; running out is the error [`Full`], never a truncation.
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod budget;
+pub mod hit;
+pub mod math;
+pub mod ray;
+pub mod shape;
+pub mod shapes;
+
+pub use budget::{Budget, Exhausted};
+pub use glam;
+pub use hit::{normal_tolerance, Full, Hit, Span, Spans};
+pub use ray::{Interval, Ray, RayError, MAX_COORD};
+pub use shape::{Bounds, Solid, Surface};
+#[cfg(feature = "plane")]
+pub use shapes::plane::{Plane, PlaneError};
+#[cfg(feature = "sphere")]
+pub use shapes::sphere::{Sphere, SphereError};

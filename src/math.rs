@@ -1,0 +1,361 @@
+//! The scalar backend and the error-free transformations the intersectors use.
+//!
+//! Everything here is plain IEEE-754 binary32 arithmetic with round-to-nearest:
+//! no fused multiply-add is assumed or emitted, so every result is the same bit
+//! pattern on x86_64, on a Cortex-M4F (hardware f32) and on a Cortex-M0 (soft
+//! float).
+//!
+//! Two backends provide square root and division:
+//!
+//! | backend | `sqrt`, `div` | error |
+//! |---|---|---|
+//! | [`Libm`] (default) | `libm::sqrtf`, the `/` operator | correctly rounded (½ ULP) |
+//! | `Fast` (feature `micromath`) | micromath's bit-trick seeds, then Newton steps | ≤ `Fast::ULPS` ULP |
+//!
+//! With the feature `fast-math`, [`DefaultBackend`] is `Fast`; otherwise it is
+//! [`Libm`]. Every intersector also has a `*_with::<B>` form that takes the
+//! backend as a type parameter, so both can be measured in one build.
+
+/// The unit roundoff of f32, u = 2⁻²⁴: a correctly rounded operation has a
+/// relative error of at most u.
+pub const UNIT_ROUNDOFF: f32 = 1.0 / 16_777_216.0;
+
+/// γₙ = n·u / (1 − n·u), Higham's bound on the relative error of n rounded
+/// operations in sequence (pbrt-v4 calls it `gamma(n)`).
+///
+/// The result is rounded up by one ULP so that it stays an upper bound.
+pub const fn gamma(n: u32) -> f32 {
+    let nu = n as f32 * UNIT_ROUNDOFF;
+    next_up(nu / (1.0 - nu))
+}
+
+/// A source of square roots and quotients. Implemented by [`Libm`] and (with
+/// the feature `micromath`) `Fast`.
+pub trait Backend {
+    /// Bound on the relative error of [`Backend::sqrt`] and [`Backend::div`],
+    /// in units of [`UNIT_ROUNDOFF`] (1 for a correctly rounded backend). The
+    /// error bounds that the intersectors report scale with it.
+    const ROUNDINGS: u32;
+    /// √x for x ≥ 0 (finite); 0 for x = 0.
+    fn sqrt(x: f32) -> f32;
+    /// a / b for finite b ≠ 0.
+    fn div(a: f32, b: f32) -> f32;
+}
+
+/// The correctly rounded backend: `libm::sqrtf` (software, the same bits on
+/// every target) and IEEE division.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Libm;
+
+impl Backend for Libm {
+    const ROUNDINGS: u32 = 1;
+    #[inline]
+    fn sqrt(x: f32) -> f32 {
+        libm::sqrtf(x)
+    }
+    #[inline]
+    fn div(a: f32, b: f32) -> f32 {
+        a / b
+    }
+}
+
+/// The approximate backend: micromath's bit-trick reciprocal and reciprocal
+/// square root, each refined by Newton steps to within [`Fast::ULPS`] ULP.
+///
+/// It avoids the software square root and (on cores without a divider) the
+/// software division; whether that pays is in the run-time-against-error
+/// report.
+#[cfg(feature = "micromath")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Fast;
+
+#[cfg(feature = "micromath")]
+impl Fast {
+    /// Measured bound on the error of [`Backend::sqrt`] and [`Backend::div`]
+    /// in ULPs, over every f32 in the ranges the intersectors use (see the
+    /// exhaustive-sample test `fast_backend_error` in `tests/math.rs`).
+    pub const ULPS: u32 = 3;
+}
+
+#[cfg(feature = "micromath")]
+impl Backend for Fast {
+    const ROUNDINGS: u32 = 2 * Fast::ULPS;
+    #[inline]
+    fn sqrt(x: f32) -> f32 {
+        use micromath::F32Ext;
+        // The seed is within 3.5 % of 1/√x; three Newton steps for 1/√x
+        // square the relative error each time (0.035 → 1.8e-3 → 5e-6 → 4e-11).
+        let mut y = x.invsqrt();
+        let half = 0.5 * x;
+        y = y * (1.5 - half * y * y);
+        y = y * (1.5 - half * y * y);
+        y = y * (1.5 - half * y * y);
+        // √x = x·(1/√x); one Heron correction removes the seed's last bias.
+        let s = x * y;
+        s + 0.5 * y * (x - s * s)
+    }
+    #[inline]
+    fn div(a: f32, b: f32) -> f32 {
+        use micromath::F32Ext;
+        // The seed is within 8 % of 1/b (for |b| in the normal range); each
+        // Newton step y(2 − by) squares the relative error.
+        let mut y = b.inv();
+        y = y * (2.0 - b * y);
+        y = y * (2.0 - b * y);
+        y = y * (2.0 - b * y);
+        y = y * (2.0 - b * y);
+        a * y
+    }
+}
+
+/// The backend of the plain query methods: [`Fast`] with the feature
+/// `fast-math`, [`Libm`] otherwise.
+#[cfg(feature = "fast-math")]
+pub type DefaultBackend = Fast;
+/// The backend of the plain query methods: `Fast` with the feature
+/// `fast-math`, [`Libm`] otherwise.
+#[cfg(not(feature = "fast-math"))]
+pub type DefaultBackend = Libm;
+
+/// |x|, by clearing the sign bit (no libm call, no branch).
+#[inline]
+pub const fn abs(x: f32) -> f32 {
+    f32::from_bits(x.to_bits() & 0x7fff_ffff)
+}
+
+/// The next f32 above x (towards +∞); +∞ and NaN are returned unchanged.
+pub const fn next_up(x: f32) -> f32 {
+    let bits = x.to_bits();
+    if x.is_nan() || bits == 0x7f80_0000 {
+        return x;
+    }
+    if bits & 0x7fff_ffff == 0 {
+        return f32::from_bits(1);
+    }
+    if bits >> 31 == 0 {
+        f32::from_bits(bits + 1)
+    } else {
+        f32::from_bits(bits - 1)
+    }
+}
+
+/// The next f32 below x (towards −∞); −∞ and NaN are returned unchanged.
+pub const fn next_down(x: f32) -> f32 {
+    -next_up(-x)
+}
+
+/// s + e = a + b exactly, with s = fl(a + b) (Knuth's TwoSum: six operations,
+/// no ordering of |a| and |b| needed).
+#[inline]
+pub fn two_sum(a: f32, b: f32) -> (f32, f32) {
+    let s = a + b;
+    let bb = s - a;
+    let e = (a - (s - bb)) + (b - bb);
+    (s, e)
+}
+
+/// hi + lo = a exactly, each half holding at most 12 significant bits
+/// (Veltkamp's split with the factor 2¹² + 1), so that products of halves
+/// are exact. Valid for |a| < 2¹¹⁵ (the factor must not overflow).
+#[inline]
+fn split(a: f32) -> (f32, f32) {
+    let c = 4097.0 * a;
+    let hi = c - (c - a);
+    (hi, a - hi)
+}
+
+/// p + e = a·b exactly, with p = fl(a·b) (Dekker's TwoProduct, which needs no
+/// fused multiply-add). Valid while no partial product over- or underflows.
+#[inline]
+pub fn two_product(a: f32, b: f32) -> (f32, f32) {
+    let p = a * b;
+    let (ah, al) = split(a);
+    let (bh, bl) = split(b);
+    let e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+    (p, e)
+}
+
+/// p + e = a² exactly, with p = fl(a²): [`two_product`] specialised to a square.
+#[inline]
+pub fn two_square(a: f32) -> (f32, f32) {
+    let p = a * a;
+    let (h, l) = split(a);
+    let e = ((h * h - p) + 2.0 * h * l) + l * l;
+    (p, e)
+}
+
+/// max(|x|, |y|, |z|).
+#[inline]
+pub fn max_abs(v: glam::Vec3) -> f32 {
+    abs(v.x).max(abs(v.y)).max(abs(v.z))
+}
+
+/// |x| + |y| + |z|, rounded; callers inflate it by a γ factor.
+#[inline]
+pub fn sum_abs(v: glam::Vec3) -> f32 {
+    abs(v.x) + abs(v.y) + abs(v.z)
+}
+
+/// The power of two s such that `max_abs(v)·s` lies in [1, 4): multiplying by
+/// it is exact, so it rescales a vector without changing its direction and
+/// keeps squares clear of overflow and underflow. `max_abs(v)` must be
+/// finite and non-zero.
+pub fn rescale_factor(m: f32) -> f32 {
+    let biased = ((m.to_bits() >> 23) & 0xff) as i32;
+    // 2^(127 − e) has the biased exponent 254 − e; clamp it into the normal
+    // range (a subnormal m has e = 0 and is lifted by 2¹²⁷).
+    let exp = (254 - biased).clamp(1, 254) as u32;
+    f32::from_bits(exp << 23)
+}
+
+/// The unit vector along v, or `None` if v is zero or not finite.
+///
+/// The result is unit to within one unit roundoff: `| |u| − 1 | ≤ 2⁻²⁴` plus
+/// the rounding of its own three components, which no f32 vector can avoid.
+/// Steps:
+/// 1. rescale by a power of two (exact), so tiny and huge inputs behave alike;
+/// 2. divide by the f32 norm, which leaves |u| within a few u of 1;
+/// 3. measure ρ = 1 − |u|² exactly (error-free squares and sums) and scale u by
+///    1 + ρ/2, the first-order correction, leaving only the components'
+///    final rounding.
+pub fn unit_vector<B: Backend>(v: glam::Vec3) -> Option<glam::Vec3> {
+    let m = max_abs(v);
+    if !(m > 0.0 && m <= f32::MAX) {
+        return None;
+    }
+    let v = v * rescale_factor(m);
+    let u = v * B::div(1.0, B::sqrt(v.dot(v)));
+    let (sx, ex) = two_square(u.x);
+    let (sy, ey) = two_square(u.y);
+    let (sz, ez) = two_square(u.z);
+    let (s, e1) = two_sum(sx, sy);
+    let (s, e2) = two_sum(s, sz);
+    // 1 − s is exact (Sterbenz: s is within a few u of 1).
+    let rho = (1.0 - s) - (((e1 + e2) + (ex + ey)) + ez);
+    Some(u + u * (0.5 * rho))
+}
+
+/// |p − c|² − r², accurate even when p lies near the sphere of centre c and
+/// radius r, and even when c is huge and p is near the origin.
+///
+/// Plain f32 loses both ways: p − c drops the low bits of a small p next to
+/// a large c (a ground sphere of radius 10⁶ under a camera 10⁻² above it), and
+/// |p − c|² − r² cancels to noise near the surface. Here:
+/// 1. p − c = h + l exactly (TwoSum per axis);
+/// 2. |h|² and r² as exact sums of f32 pairs (TwoSquare), added with
+///    compensation (TwoSum), so the cancellation is exact;
+/// 3. the cross terms (2h + l)·l, small, in plain arithmetic.
+///
+/// Returns the value and a bound on its absolute error:
+/// `4u·|value| + 32u²·(|p − c|² + r²)` (the first term is the rounding of the
+/// final sums, the second that of the compensation terms).
+pub fn sphere_excess(p: glam::Vec3, c: glam::Vec3, r: f32) -> (f32, f32) {
+    let (hx, lx) = two_sum(p.x, -c.x);
+    let (hy, ly) = two_sum(p.y, -c.y);
+    let (hz, lz) = two_sum(p.z, -c.z);
+    let (sx, ex) = two_square(hx);
+    let (sy, ey) = two_square(hy);
+    let (sz, ez) = two_square(hz);
+    let (sr, er) = two_square(r);
+    let (s, e1) = two_sum(sx, sy);
+    let (s, e2) = two_sum(s, sz);
+    let (s, e3) = two_sum(s, -sr);
+    let tails = ((e1 + e2) + e3) + (((ex + ey) + ez) - er);
+    let cross = ((2.0 * hx + lx) * lx + (2.0 * hy + ly) * ly) + (2.0 * hz + lz) * lz;
+    let value = s + (tails + cross);
+    let magnitude = (sx + sy) + (sz + sr);
+    let u = UNIT_ROUNDOFF;
+    let error = 4.0 * u * abs(value) + 32.0 * u * u * magnitude;
+    (value, error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_sum_is_exact() {
+        let (s, e) = two_sum(1.0e6, 0.01);
+        assert_eq!(s, 1.0e6);
+        assert_eq!(f64::from(s) + f64::from(e), 1.0e6_f64 + f64::from(0.01_f32));
+    }
+
+    #[test]
+    fn two_product_is_exact() {
+        for &(a, b) in &[
+            (1.0e6_f32, 1.0e6_f32),
+            (0.1, 0.3),
+            (-3.7e5, 1.2345e-3),
+            (16_777_215.0, 3.0),
+        ] {
+            let (p, e) = two_product(a, b);
+            assert_eq!(
+                f64::from(p) + f64::from(e),
+                f64::from(a) * f64::from(b),
+                "{a} * {b}"
+            );
+            let (p, e) = two_square(a);
+            assert_eq!(
+                f64::from(p) + f64::from(e),
+                f64::from(a) * f64::from(a),
+                "{a}²"
+            );
+        }
+    }
+
+    #[test]
+    fn next_up_and_down() {
+        assert_eq!(next_up(0.0), f32::from_bits(1));
+        assert_eq!(next_up(-0.0), f32::from_bits(1));
+        assert_eq!(next_down(0.0), -f32::from_bits(1));
+        assert_eq!(next_up(1.0), 1.0 + f32::EPSILON);
+        assert_eq!(next_up(-1.0), -1.0 + f32::EPSILON / 2.0);
+        assert_eq!(next_up(f32::MAX), f32::INFINITY);
+        assert_eq!(next_up(f32::INFINITY), f32::INFINITY);
+        assert_eq!(next_down(f32::NEG_INFINITY), f32::NEG_INFINITY);
+    }
+
+    #[test]
+    fn gamma_is_an_upper_bound() {
+        let g3 = f64::from(gamma(3));
+        let u = f64::from(UNIT_ROUNDOFF);
+        assert!(g3 >= 3.0 * u / (1.0 - 3.0 * u));
+        assert!(g3 < 3.1 * u);
+    }
+
+    #[test]
+    fn rescale_factor_brings_into_one_to_four() {
+        for &m in &[f32::from_bits(1), 1e-30, 0.3, 1.0, 3.99, 1e30, f32::MAX] {
+            let s = rescale_factor(m);
+            let scaled = m * s;
+            assert!(scaled.is_finite() && scaled > 0.0, "{m}");
+            // A subnormal can only be lifted by 2¹²⁷, which leaves it below 1.
+            if m >= f32::MIN_POSITIVE {
+                assert!((1.0..4.0).contains(&scaled), "{m} → {scaled}");
+            }
+        }
+    }
+
+    #[test]
+    fn sphere_excess_of_the_ground_keeps_the_height() {
+        // A camera 10⁻² above a ground sphere of radius 10⁶: plain f32 says
+        // the camera is on the surface.
+        let r = 1.0e6_f32;
+        let (value, error) = sphere_excess(
+            glam::Vec3::new(0.5, 0.01, -0.25),
+            glam::Vec3::new(0.0, -r, 0.0),
+            r,
+        );
+        let exact = {
+            let y = f64::from(0.01_f32) + f64::from(r);
+            0.25 + 0.0625 + y * y - f64::from(r) * f64::from(r)
+        };
+        assert!(
+            (f64::from(value) - exact).abs() <= f64::from(error),
+            "{value} vs {exact}"
+        );
+        assert!((f64::from(value) - exact).abs() / exact < 1e-6);
+    }
+}
