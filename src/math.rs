@@ -186,6 +186,24 @@ pub fn two_square(a: f32) -> (f32, f32) {
     (p, e)
 }
 
+/// Σ aᵢ·bᵢ as accurately as if it were computed in twice the precision and
+/// rounded once (Ogita, Rump and Oishi's Dot2): each product is split exactly
+/// by [`two_product`], each partial sum by [`two_sum`], and the rounding
+/// errors are summed on the side. The error is at most u·|Σ aᵢbᵢ| +
+/// γₙ²·Σ|aᵢbᵢ|, so unless the sum cancels by a factor near 2²⁴ the result is
+/// within about half an ULP.
+#[inline]
+pub fn compensated_dot<const N: usize>(a: [f32; N], b: [f32; N]) -> f32 {
+    let (mut sum, mut tail) = (0.0, 0.0);
+    for i in 0..N {
+        let (p, e) = two_product(a[i], b[i]);
+        let (s, f) = two_sum(sum, p);
+        sum = s;
+        tail += e + f;
+    }
+    sum + tail
+}
+
 /// max(|x|, |y|, |z|).
 #[inline]
 pub fn max_abs(v: glam::Vec3) -> f32 {

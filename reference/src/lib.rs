@@ -71,7 +71,9 @@
 //! - [`conditioning`]: whether a ray's answer is fragile under ±2-ULP input
 //!   perturbation;
 //! - [`rays`]: seeded test-ray distributions;
-//! - [`stats`]: the per-row statistics of the run-time-against-error report.
+//! - [`stats`]: the per-row statistics of the run-time-against-error report;
+//! - [`measure`]: the reference's verdict on a set of cases, shared by every
+//!   variant measured on them.
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -83,6 +85,7 @@ mod accuracy;
 
 pub mod conditioning;
 pub mod hit;
+pub mod measure;
 pub mod plane;
 pub mod ray;
 pub mod rays;

@@ -1,8 +1,7 @@
 //! The plane a·x + b·y + c·z + d = 0 (notes, "Ray/Plane Intersections"), and
 //! as a solid the half-space a·x + b·y + c·z + d ≤ 0 below it.
 //!
-//! The constructor normalises (a, b, c) to the unit normal N, scaling d with
-//! it. Then, for a ray R_o + t·V:
+//! For a ray R_o + t·V, the notes' steps:
 //!
 //! 1. v_d = N·(−V). v_d = 0: the ray is parallel and misses. v_d < 0: the
 //!    normal faces away from the ray, a back face, culled if the plane is
@@ -11,8 +10,20 @@
 //! 3. t = v_o / v_d; t outside the query's interval is no hit.
 //! 4. The point R_o + t·V, with a bound on its distance from the plane.
 //!
-//! The only rounding the steps add to the inputs' is that of two dot products
-//! and one division, so t is within a few ULP of exact unless v_o cancels (the
+//! Two forms, both public:
+//!
+//! - [`Plane::closest_hit_naive`] (`naive` in the report) runs the steps in
+//!   plain f32 on the normalised plane (|N| = 1, as the notes assume). The
+//!   rounding of the normalisation and of the two dot products each adds
+//!   about an ULP to t: p99 ≈ 3 ULP.
+//! - The default (`robust`) runs them on the coefficients exactly as given
+//!   (t = v_o/v_d does not change when (a, b, c, d) is scaled, so the plane
+//!   need not be normalised for t; only the reported normal is), and takes
+//!   v_o and v_d as compensated dot products ([`math::compensated_dot`]),
+//!   each rounded once. What is left is the final division and the ray's own
+//!   normalisation: p99 ≈ 1.5 ULP, at the cost of seven error-free products.
+//!
+//! Either way t is exact to within those few ULP unless v_o cancels (the
 //! origin is near the plane) or v_d does (the ray grazes it); both are
 //! ill-conditioned, not inaccurate.
 
@@ -27,8 +38,8 @@ use glam::Vec3;
 /// point and its bound stay finite.
 pub const MAX_PLANE_DISTANCE: f32 = 1.267_650_6e30;
 
-/// The plane N·p + d = 0 with a unit normal N (20 bytes), optionally
-/// one-sided (back faces culled).
+/// The plane a·x + b·y + c·z + d = 0 (36 bytes: the coefficients, the unit
+/// normal and the normalised offset), optionally one-sided (back faces culled).
 ///
 /// ```
 /// use rayhit::{Interval, Plane, Ray, Surface, glam::Vec3};
@@ -44,7 +55,12 @@ pub const MAX_PLANE_DISTANCE: f32 = 1.267_650_6e30;
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
+    /// (a, b, c, d) as given, times a power of two (an exact scaling) that
+    /// brings max(|a|, |b|, |c|) into [1, 4): t is computed from these.
+    coefficients: [f32; 4],
+    /// (a, b, c) normalised, for the hit's normal and the error bound.
     normal: Vec3,
+    /// d / |(a, b, c)|.
     offset: f32,
     one_sided: bool,
 }
@@ -104,6 +120,7 @@ impl Plane {
             return Err(PlaneError::OffsetTooFar);
         }
         Ok(Plane {
+            coefficients: [n.x, n.y, n.z, d],
             normal,
             offset,
             one_sided: false,
@@ -154,25 +171,33 @@ impl Plane {
         self.one_sided
     }
 
-    /// Steps 1–3: the parameter of the crossing and whether the ray enters
-    /// the half-space there, or `None` if the ray is parallel (or crosses
-    /// farther than [`MAX_PLANE_DISTANCE`]). `v_o` is returned too: its sign
-    /// says on which side the origin lies.
+    /// Steps 1–3 on the exact coefficients: the parameter of the crossing and
+    /// whether the ray enters the half-space there, or `None` if the ray is
+    /// parallel (or crosses farther than [`MAX_PLANE_DISTANCE`]). `v_o` is
+    /// returned too: its sign says on which side the origin lies.
     #[inline]
     fn crossing<B: Backend>(&self, ray: &Ray) -> (Option<(f32, bool)>, f32) {
-        // 1. v_d = N·(−V)
-        let vd = -self.normal.dot(ray.direction());
-        // 2. v_o = N·R_o + d
-        let vo = self.normal.dot(ray.origin()) + self.offset;
+        let [a, b, c, d] = self.coefficients;
+        let (o, v) = (ray.origin(), ray.direction());
+        // 1. v_d = N·(−V), rounded once.
+        let vd = -math::compensated_dot([a, b, c], [v.x, v.y, v.z]);
+        // 2. v_o = N·R_o + d, rounded once.
+        let vo = math::compensated_dot([a, b, c, d], [o.x, o.y, o.z, 1.0]);
+        (Self::parameter::<B>(vo, vd), vo)
+    }
+
+    /// Step 3 and the parallel test: t = v_o / v_d, unless v_d = 0 or t lies
+    /// beyond [`MAX_PLANE_DISTANCE`].
+    #[inline]
+    fn parameter<B: Backend>(vo: f32, vd: f32) -> Option<(f32, bool)> {
         if vd == 0.0 {
-            return (None, vo);
+            return None;
         }
-        // 3. t = v_o / v_d
         let t = B::div(vo, vd);
         if math::abs(t) > MAX_PLANE_DISTANCE {
-            return (None, vo);
+            return None;
         }
-        (Some((t, vd > 0.0)), vo)
+        Some((t, vd > 0.0))
     }
 
     /// The closest hit with an explicit scalar backend.
@@ -181,6 +206,24 @@ impl Plane {
     /// p99 ≤ 2 ULP in t.
     pub fn closest_hit_with<B: Backend>(&self, ray: &Ray, range: Interval) -> Option<Hit> {
         let (t, entering) = self.crossing::<B>(ray).0?;
+        self.hit_in(ray, range, t, entering)
+    }
+
+    /// The notes' steps in plain f32 on the normalised plane, `naive` in the
+    /// report: two plain dot products and a division.
+    pub fn closest_hit_naive(&self, ray: &Ray, range: Interval) -> Option<Hit> {
+        // 1. v_d = N·(−V)
+        let vd = -self.normal.dot(ray.direction());
+        // 2. v_o = N·R_o + d
+        let vo = self.normal.dot(ray.origin()) + self.offset;
+        // 3. t = v_o / v_d
+        let (t, entering) = Self::parameter::<math::Libm>(vo, vd)?;
+        self.hit_in(ray, range, t, entering)
+    }
+
+    /// The hit at `t` if the range and the culling let it count.
+    #[inline]
+    fn hit_in(&self, ray: &Ray, range: Interval, t: f32, entering: bool) -> Option<Hit> {
         if !self.faces(entering) || !range.contains(t) {
             return None;
         }
