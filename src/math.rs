@@ -85,6 +85,10 @@ impl Backend for Fast {
     #[inline]
     fn sqrt(x: f32) -> f32 {
         use micromath::F32Ext;
+        // The bit-trick seed is only meaningful for normal numbers.
+        if x.is_nan() || x < f32::MIN_POSITIVE {
+            return libm::sqrtf(x);
+        }
         // The seed is within 3.5 % of 1/√x; three Newton steps for 1/√x
         // square the relative error each time (0.035 → 1.8e-3 → 5e-6 → 4e-11).
         let mut y = x.invsqrt();
@@ -99,14 +103,25 @@ impl Backend for Fast {
     #[inline]
     fn div(a: f32, b: f32) -> f32 {
         use micromath::F32Ext;
-        // The seed is within 8 % of 1/b (for |b| in the normal range); each
-        // Newton step y(2 − by) squares the relative error.
-        let mut y = b.inv();
-        y = y * (2.0 - b * y);
-        y = y * (2.0 - b * y);
-        y = y * (2.0 - b * y);
-        y = y * (2.0 - b * y);
-        a * y
+        // The seed 0x7f000000 − bits(b) is meaningful for positive normal b
+        // whose reciprocal is normal too; elsewhere divide plainly.
+        let m = abs(b);
+        if !(f32::MIN_POSITIVE..=8.5e37).contains(&m) {
+            return a / b;
+        }
+        // Within 8 % of 1/|b|; each Newton step y(2 − |b|y) squares the
+        // relative error (0.08 → 6.4e-3 → 4e-5 → 1.7e-9 → rounding).
+        let mut y = m.inv();
+        y = y * (2.0 - m * y);
+        y = y * (2.0 - m * y);
+        y = y * (2.0 - m * y);
+        y = y * (2.0 - m * y);
+        let q = a * y;
+        if b < 0.0 {
+            -q
+        } else {
+            q
+        }
     }
 }
 
@@ -253,6 +268,22 @@ pub fn unit_vector<B: Backend>(v: glam::Vec3) -> Option<glam::Vec3> {
     // 1 − s is exact (Sterbenz: s is within a few u of 1).
     let rho = (1.0 - s) - (((e1 + e2) + (ex + ey)) + ez);
     Some(u + u * (0.5 * rho))
+}
+
+/// v / |v| for a v of any finite length, or `None` for the zero vector: the
+/// plain reciprocal of the norm when |v|² is comfortably normal (no
+/// component's square can then spoil it), [`unit_vector`]'s rescaling
+/// otherwise. Unit to within `(4 + 2·B::ROUNDINGS)·u`
+/// ([`normal_tolerance`](crate::normal_tolerance)).
+#[inline]
+pub fn normalize<B: Backend>(v: glam::Vec3) -> Option<glam::Vec3> {
+    let len2 = v.dot(v);
+    if (7.9e-31..=1.2e30).contains(&len2) {
+        // 2⁻¹⁰⁰ ≤ |v|² ≤ 2¹⁰⁰
+        Some(v * B::div(1.0, B::sqrt(len2)))
+    } else {
+        unit_vector::<B>(v)
+    }
 }
 
 /// |p − c|² − r², accurate even when p lies near the sphere of centre c and

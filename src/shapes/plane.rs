@@ -194,7 +194,8 @@ impl Plane {
             return None;
         }
         let t = B::div(vo, vd);
-        if math::abs(t) > MAX_PLANE_DISTANCE {
+        // Also refuses an infinite quotient of a v_d that underflowed.
+        if t.is_nan() || math::abs(t) > MAX_PLANE_DISTANCE {
             return None;
         }
         Some((t, vd > 0.0))

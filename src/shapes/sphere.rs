@@ -277,26 +277,28 @@ impl Sphere {
     /// loose when the point's coordinates are much smaller than r (a huge
     /// ground sphere under a camera near the origin); there the distance is
     /// |g|/(|p − c| + r) ≤ |g|/r with g = |p − c|² − r² computed error-free.
+    /// (A |w|² below the normal range is off by at most 3·2⁻¹⁵⁰, so L by
+    /// 2⁻⁷⁴; the bound adds 2⁻⁷⁰, far below any radius's γ·r.)
     #[inline]
     fn hit_at<B: Backend>(&self, ray: &Ray, t: f32, entering: bool) -> Hit {
         let r = self.radius;
         let p = ray.at(t);
         let w = p - self.centre;
         let len = B::sqrt(w.dot(w));
-        let normal = if len > 0.0 {
-            w * B::div(1.0, len)
-        } else if entering {
+        let normal = match math::normalize::<B>(w) {
+            Some(n) => n,
             // p rounded onto the centre (a sphere far smaller than the
             // spacing of its coordinates): face the ray.
-            -ray.direction()
-        } else {
-            ray.direction()
+            None if entering => -ray.direction(),
+            None => ray.direction(),
         };
         let error = if math::max_abs(p) * 16.0 < r {
             let (g, g_error) = math::sphere_excess(p, self.centre, r);
             B::div(math::abs(g) + g_error, r) * (1.0 + math::gamma(B::ROUNDINGS + 2))
         } else {
-            (math::abs(len - r) + len * math::gamma(B::ROUNDINGS + 4)) * (1.0 + math::gamma(3))
+            // 2⁻⁷⁰ covers √ of the absolute error of a |w|² that underflowed.
+            (math::abs(len - r) + len * math::gamma(B::ROUNDINGS + 4) + 8.5e-22)
+                * (1.0 + math::gamma(3))
         };
         Hit {
             t,
