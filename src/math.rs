@@ -270,20 +270,27 @@ pub fn unit_vector<B: Backend>(v: glam::Vec3) -> Option<glam::Vec3> {
     Some(u + u * (0.5 * rho))
 }
 
-/// v / |v| for a v of any finite length, or `None` for the zero vector: the
-/// plain reciprocal of the norm when |v|² is comfortably normal (no
-/// component's square can then spoil it), [`unit_vector`]'s rescaling
-/// otherwise. Unit to within `(4 + 2·B::ROUNDINGS)·u`
-/// ([`normal_tolerance`](crate::normal_tolerance)).
+/// v / |v| and |v| for a v of any finite length, or `None` for the zero
+/// vector: one square root and one reciprocal when |v|² is comfortably normal
+/// (no component's square can then spoil it), [`unit_vector`]'s rescaling
+/// otherwise. The unit vector is unit to within `(4 + 2·B::ROUNDINGS)·u`
+/// ([`normal_tolerance`](crate::normal_tolerance)); the length is within
+/// `(2 + B::ROUNDINGS)·u` of |v| relative (γ₃/2 for |v|², then the root), plus
+/// 2⁻⁷⁴ absolute when |v|² underflows.
 #[inline]
-pub fn normalize<B: Backend>(v: glam::Vec3) -> Option<glam::Vec3> {
+pub fn normalize<B: Backend>(v: glam::Vec3) -> Option<(glam::Vec3, f32)> {
     let len2 = v.dot(v);
     if (7.9e-31..=1.2e30).contains(&len2) {
         // 2⁻¹⁰⁰ ≤ |v|² ≤ 2¹⁰⁰
-        Some(v * B::div(1.0, B::sqrt(len2)))
-    } else {
-        unit_vector::<B>(v)
+        let len = B::sqrt(len2);
+        return Some((v * B::div(1.0, len), len));
     }
+    let unit = unit_vector::<B>(v)?;
+    // The length of the rescaled vector, scaled back (both scalings exact
+    // unless the length itself leaves the f32 range).
+    let s = rescale_factor(max_abs(v));
+    let w = v * s;
+    Some((unit, B::sqrt(w.dot(w)) / s))
 }
 
 /// |p − c|² − r², accurate even when p lies near the sphere of centre c and

@@ -160,10 +160,17 @@ fn normalize_is_unit_at_any_length() {
         let v = Vec3::from_array(core::array::from_fn(|_| {
             rng.random_range(-1.0_f32..1.0) * scale
         }));
-        let Some(n) = math::normalize::<Libm>(v) else {
+        let Some((n, l)) = math::normalize::<Libm>(v) else {
             assert_eq!(v, Vec3::ZERO);
             continue;
         };
+        let exact =
+            (f64::from(v.x).powi(2) + f64::from(v.y).powi(2) + f64::from(v.z).powi(2)).sqrt();
+        let length_bound = 2.5 * f64::from(UNIT_ROUNDOFF) * exact + 2f64.powi(-74);
+        assert!(
+            (f64::from(l) - exact).abs() <= length_bound,
+            "|{v}| = {exact}, not {l}"
+        );
         let len = (f64::from(n.x).powi(2) + f64::from(n.y).powi(2) + f64::from(n.z).powi(2)).sqrt();
         assert!((len - 1.0).abs() <= tolerance, "{v} → {n}: {len}");
     }

@@ -9,8 +9,8 @@
 //!
 //! The robust form, step by step, with f = o − c and b = f·d (= −t_c):
 //!
-//! 1. c = |f|² − r². When the origin is near the surface (|c| < (|f|² + r²)/8,
-//!    that is |f| within about 13 % of r), the plain value has cancelled, and
+//! 1. c = |f|² − r². When the origin is near the surface (|c| < (|f|² + r²)/64,
+//!    that is |f| within about 1.6 % of r), the plain value has cancelled, and
 //!    for a huge sphere near the origin o − c has even dropped the low bits of
 //!    o; c is then recomputed with error-free sums and squares
 //!    ([`math::sphere_excess`]).
@@ -18,16 +18,18 @@
 //! 3. An outside origin (c > 0) with the ray pointing away (b > 0) is rejected
 //!    with this one comparison, before any square root.
 //! 4. h² = b² − c, the squared half-chord. Far from the surface b² and c are
-//!    nearly equal and huge, so it is taken instead as r² − |f − b·d|², the
-//!    squared distance of the line from the centre subtracted from r², which
-//!    does not cancel unless the ray grazes (Hearn and Baker; Ray Tracing
-//!    Gems, ch. 7). Near the surface c is exact and b² − c is the better form.
+//!    nearly equal and huge, so it is taken instead as r² − |f × d|², r² less
+//!    the squared distance of the line from the centre, which does not cancel
+//!    unless the ray grazes (Hearn and Baker; Ray Tracing Gems, ch. 7, which
+//!    writes the distance as |f − (f·d)d|: the cross product gives the same
+//!    vector's length without waiting for b, a third shorter dependency
+//!    chain). Near the surface c is exact and b² − c is the better form.
 //! 5. h² < 0: the line misses.
 //! 6. h = √h².
-//! 7. The roots are −b ± h. The one where −b and ∓h have the same sign is
-//!    summed without cancellation; the other is c divided by it (the product
-//!    of the roots is c), unless h ≤ |b|/2, where the direct difference loses
-//!    at most one bit and saves the division.
+//! 7. The roots are −b ± h. The one whose terms have the same sign,
+//!    q = −(b + sign(b)·h), is summed without cancellation; the other is c/q
+//!    (the product of the roots is c), unless h ≤ |b|/2, where the direct
+//!    difference loses at most one bit and saves the division.
 //! 8. The hit point, normal and error bound come from `ray.at(t)` itself
 //!    ([`Sphere`]'s `hit_at`), so the bound speaks of the point the caller sees.
 //!
@@ -207,9 +209,10 @@ impl Sphere {
         let f = o - self.centre;
         let ff = f.dot(f);
         let mut c = ff - r2;
-        // The plain c is good to about (|f|² + r²)/|c| rounding errors; past
-        // eight (|f| within ±13 % of r) recompute it.
-        let near = 8.0 * math::abs(c) < ff + r2;
+        // The plain c is good to about (|f|² + r²)/|c| rounding errors. Past
+        // 64 (|f| within 1.6 % of r) recompute it; below, its error is at
+        // most 2⁻¹⁶ relative, less than one ULP of input perturbation causes.
+        let near = 64.0 * math::abs(c) < ff + r2;
         if near {
             c = math::sphere_excess(o, self.centre, r).0;
         }
@@ -223,7 +226,7 @@ impl Sphere {
         let h2 = if near {
             b * b - c
         } else {
-            let v = f - d * b;
+            let v = f.cross(d);
             r2 - v.dot(v)
         };
         // 5. The line misses.
@@ -234,25 +237,14 @@ impl Sphere {
         let h = B::sqrt(h2);
         // 7. One root by a sum of like signs, the other by Vieta (t0·t1 = c)
         //    unless the direct difference cannot lose more than one bit.
-        let direct = 4.0 * h2 <= b * b;
-        let (t0, t1) = if b < 0.0 {
-            let far = h - b;
-            let near_root = if direct { -b - h } else { B::div(c, far) };
-            (near_root, far)
+        let q = -(b + h.copysign(b));
+        let other = if 4.0 * h2 <= b * b {
+            -b + h.copysign(b)
         } else {
-            let near_root = -b - h;
-            let far = if direct {
-                h - b
-            } else if near_root < 0.0 {
-                B::div(c, near_root)
-            } else {
-                // b = h = 0: the origin is the point of tangency; both roots are 0.
-                0.0
-            };
-            (near_root, far)
+            B::div(c, q)
         };
         // Rounding can swap two nearly equal roots of a grazing ray.
-        Some((t0.min(t1), t0.max(t1)))
+        Some((q.min(other), q.max(other)))
     }
 
     /// The first of the roots t0 ≤ t1 inside `range`, as a hit.
@@ -277,28 +269,25 @@ impl Sphere {
     /// loose when the point's coordinates are much smaller than r (a huge
     /// ground sphere under a camera near the origin); there the distance is
     /// |g|/(|p − c| + r) ≤ |g|/r with g = |p − c|² − r² computed error-free.
-    /// (A |w|² below the normal range is off by at most 3·2⁻¹⁵⁰, so L by
-    /// 2⁻⁷⁴; the bound adds 2⁻⁷⁰, far below any radius's γ·r.)
+    /// ([`math::normalize`] rescales a w whose |w|² would under- or overflow,
+    /// so L keeps its relative accuracy at any length.)
     #[inline]
     fn hit_at<B: Backend>(&self, ray: &Ray, t: f32, entering: bool) -> Hit {
         let r = self.radius;
         let p = ray.at(t);
         let w = p - self.centre;
-        let len = B::sqrt(w.dot(w));
-        let normal = match math::normalize::<B>(w) {
-            Some(n) => n,
+        let (normal, len) = match math::normalize::<B>(w) {
+            Some(unit_and_length) => unit_and_length,
             // p rounded onto the centre (a sphere far smaller than the
             // spacing of its coordinates): face the ray.
-            None if entering => -ray.direction(),
-            None => ray.direction(),
+            None if entering => (-ray.direction(), 0.0),
+            None => (ray.direction(), 0.0),
         };
         let error = if math::max_abs(p) * 16.0 < r {
             let (g, g_error) = math::sphere_excess(p, self.centre, r);
             B::div(math::abs(g) + g_error, r) * (1.0 + math::gamma(B::ROUNDINGS + 2))
         } else {
-            // 2⁻⁷⁰ covers √ of the absolute error of a |w|² that underflowed.
-            (math::abs(len - r) + len * math::gamma(B::ROUNDINGS + 4) + 8.5e-22)
-                * (1.0 + math::gamma(3))
+            (math::abs(len - r) + len * math::gamma(B::ROUNDINGS + 4)) * (1.0 + math::gamma(3))
         };
         Hit {
             t,
