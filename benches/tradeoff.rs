@@ -42,11 +42,15 @@ struct Row {
     stats: Stats,
 }
 
-/// A variant under test: its report name and its query on one prepared case.
-struct Variant<'a, P> {
+/// A variant under test: its report name and its query on one prepared case
+/// (t over the default interval (0, ∞)).
+struct Variant<P> {
     name: &'static str,
-    query: Box<dyn Fn(&P) -> Option<f32> + 'a>,
+    query: fn(&P) -> Option<f32>,
 }
+
+/// The seed's default interval, t > 0.
+const P: Interval = Interval::POSITIVE;
 
 /// Which rays the statistics count (DESIGN.md leaves ill-conditioned rays out;
 /// the huge ground's bar is over all rays, since nearly all are
@@ -69,7 +73,7 @@ fn measure_row<P>(
     scale: f64,
     prepared: &[P],
     truth: &[Truth],
-    variants: &[Variant<'_, P>],
+    variants: &[Variant<P>],
     counted: Counted,
 ) -> Vec<Row> {
     let mut times = vec![Vec::with_capacity(PASSES); variants.len()];
@@ -147,38 +151,33 @@ fn prepare_sphere(c: &SphereCase) -> SphereInput {
     }
 }
 
-fn sphere_variants<'a>() -> Vec<Variant<'a, SphereInput>> {
-    let p = Interval::POSITIVE;
+fn sphere_variants() -> Vec<Variant<SphereInput>> {
     vec![
         Variant {
             name: "naive",
-            query: Box::new(move |s: &SphereInput| t_of(s.sphere.closest_hit_naive(&s.ray, p))),
+            query: |s: &SphereInput| t_of(s.sphere.closest_hit_naive(&s.ray, P)),
         },
         Variant {
             name: "early_reject",
-            query: Box::new(move |s: &SphereInput| {
-                t_of(s.sphere.closest_hit_early_reject(&s.ray, p))
-            }),
+            query: |s: &SphereInput| t_of(s.sphere.closest_hit_early_reject(&s.ray, P)),
         },
         Variant {
             name: "robust",
-            query: Box::new(move |s: &SphereInput| t_of(s.sphere.closest_hit(&s.ray, p))),
+            query: |s: &SphereInput| t_of(s.sphere.closest_hit(&s.ray, P)),
         },
         Variant {
             name: "fast_math",
-            query: Box::new(move |s: &SphereInput| {
-                t_of(s.sphere.closest_hit_with::<Fast>(&s.ray, p))
-            }),
+            query: |s: &SphereInput| t_of(s.sphere.closest_hit_with::<Fast>(&s.ray, P)),
         },
         Variant {
             name: "parry3d",
-            query: Box::new(|s: &SphereInput| {
+            query: |s: &SphereInput| {
                 black_box(
                     s.ball
                         .cast_ray_and_get_normal(&s.pose, &s.parry_ray, f32::MAX, true),
                 )
                 .map(|h| h.time_of_impact)
-            }),
+            },
         },
     ]
 }
@@ -208,26 +207,23 @@ fn prepare_plane(c: &PlaneCase) -> PlaneInput {
     }
 }
 
-fn plane_variants<'a>() -> Vec<Variant<'a, PlaneInput>> {
-    let p = Interval::POSITIVE;
+fn plane_variants() -> Vec<Variant<PlaneInput>> {
     vec![
         Variant {
             name: "naive",
-            query: Box::new(move |s: &PlaneInput| t_of(s.plane.closest_hit_naive(&s.ray, p))),
+            query: |s: &PlaneInput| t_of(s.plane.closest_hit_naive(&s.ray, P)),
         },
         Variant {
             name: "robust",
-            query: Box::new(move |s: &PlaneInput| t_of(s.plane.closest_hit(&s.ray, p))),
+            query: |s: &PlaneInput| t_of(s.plane.closest_hit(&s.ray, P)),
         },
         Variant {
             name: "fast_math",
-            query: Box::new(move |s: &PlaneInput| {
-                t_of(s.plane.closest_hit_with::<Fast>(&s.ray, p))
-            }),
+            query: |s: &PlaneInput| t_of(s.plane.closest_hit_with::<Fast>(&s.ray, P)),
         },
         Variant {
             name: "parry3d",
-            query: Box::new(|s: &PlaneInput| {
+            query: |s: &PlaneInput| {
                 // parry reports an origin inside the solid half-space as a hit
                 // at 0; the half-space's surface crossing is what we compare.
                 black_box(s.half_space.cast_ray_and_get_normal(
@@ -238,7 +234,7 @@ fn plane_variants<'a>() -> Vec<Variant<'a, PlaneInput>> {
                 ))
                 .map(|h| h.time_of_impact)
                 .filter(|&t| t > 0.0)
-            }),
+            },
         },
     ]
 }
