@@ -177,6 +177,24 @@ fn plane_coefficients() {
         Plane::new(0.0, f32::from_bits(1), 0.0, 1e-30),
         Err(PlaneError::OffsetTooFar)
     );
+    // A component that f32 cannot carry next to the largest is refused.
+    assert_eq!(
+        Plane::new(2f32.powi(100), 2f32.powi(-51), 0.0, 0.0),
+        Err(PlaneError::NormalSkewed)
+    );
+    assert_eq!(
+        Plane::new(2.7e-9, -6.6e-7, -1.17e38, 2.7e16),
+        Err(PlaneError::NormalSkewed)
+    );
+    assert_eq!(
+        Plane::new(1.0, 0.0, f32::from_bits(1), 0.0),
+        Err(PlaneError::NormalSkewed)
+    );
+    assert!(Plane::new(1.0, 0.0, rayhit::shapes::plane::MIN_NORMAL_RATIO, 0.0).is_ok());
+    assert!(
+        Plane::new(1.0, 1e-20, 0.0, 0.0).is_ok(),
+        "noise of 1e-20 is fine"
+    );
     // Any finite non-zero normal is normalised, however tiny or huge.
     for n in [
         Vec3::new(0.0, f32::from_bits(1), 0.0),

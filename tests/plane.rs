@@ -278,3 +278,42 @@ fn through_a_point() {
     // The origin is below the plane, and the ray leaves along the normal.
     assert!(!hit.entering);
 }
+
+/// Inputs the fuzzer found (fuzz/, target `plane`), decoded: each once broke
+/// the error bound or the agreement with the reference.
+#[test]
+fn fuzz_findings() {
+    // A subnormal normal and a subnormal origin: the coefficients must be
+    // lifted all the way into [1, 4), or v_o underflows (10⁴ ULP off).
+    let coeffs = [2.05e-43_f32, 0.0, 0.0, 0.0];
+    let (o, d) = (
+        [1.745232e-39_f32, 4.5598e-41, -9.264185e-28],
+        [-1.0633824e37_f32, 5.83e-43, 2.05e-43],
+    );
+    let p = Plane::new(coeffs[0], coeffs[1], coeffs[2], coeffs[3]).unwrap();
+    let r = ray_of(o, d);
+    let want = reference::closest_hit(o, d, coeffs, 0.0, f64::INFINITY).unwrap();
+    let got = p.closest_hit(&r, Interval::POSITIVE).unwrap();
+    assert!(ulp_error(got.t, want.t) <= 4.0, "{} vs {}", got.t, want.t);
+    assert!(reference::distance_to_surface(point_f64(&r, &got), coeffs) <= f64::from(got.error));
+    // Hit points near the smallest subnormals: the bound keeps a floor for
+    // the underflow of N·p + d, so a span end at t ≈ −7.4e-40 is covered.
+    let coeffs = [-3.9443045e-31_f32, 2.96e-43, 0.0, 0.0];
+    let (o, d) = (
+        [7.44779e-40_f32, 1.747784e-39, 0.0],
+        [9.371057e37_f32, 2.96e-43, -1.0932873e12],
+    );
+    let p = Plane::new(coeffs[0], coeffs[1], coeffs[2], coeffs[3]).unwrap();
+    let r = ray_of(o, d);
+    let mut spans = Spans::<1>::new();
+    p.spans(&r, Interval::ALL, &mut spans).unwrap();
+    for end in [spans[0].enter, spans[0].exit]
+        .into_iter()
+        .filter(|h| h.t.is_finite())
+    {
+        assert!(
+            reference::distance_to_surface(point_f64(&r, &end), coeffs) <= f64::from(end.error)
+        );
+        assert!(end.error > 0.0);
+    }
+}

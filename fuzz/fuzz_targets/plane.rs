@@ -29,8 +29,8 @@
 //! # Invariants
 //!
 //! On every successfully constructed ray and plane, for the decoded range
-//! and for (0, +∞): the hits of `closest_hit` and `closest_hit_with::<Fast>`
-//! are in range with a finite t, error and normal, a unit normal and
+//! and for (0, +∞): the hits of `closest_hit`, `closest_hit_naive` and
+//! `closest_hit_with::<Fast>` are in range with a finite t, error and normal, a unit normal and
 //! `ray.at(t)` within `error` of the plane of the raw coefficients;
 //! `any_hit` agrees with `closest_hit`; the half-space's span is sorted,
 //! has an infinite end, and its first end in range is the closest hit; the
@@ -50,10 +50,22 @@ use rayhit::{
 };
 use rayhit_fuzz::{
     add_scaled, aim, check_agreement, check_crossing, check_hit, is_positive, is_raw_mode,
-    make_ray, normalise, perpendicular_basis, position3, pow2, seed, snap_pow2, widen, Bytes,
+    make_ray, normalise, perpendicular_basis, position3, pow2, prescaled, seed, snap_pow2, widen,
+    Bytes,
 };
 use rayhit_reference::plane as reference;
 use rayhit_reference::rays::PlaneCase;
+
+/// The geometric inputs of the conditioning tests: the reference's order
+/// (origin, direction, a, b, c, d) with the scale-free direction and
+/// coefficients prescaled ([`prescaled`]; the coefficients jointly, by the
+/// normal's largest component).
+fn conditioning_inputs(g: &PlaneCase) -> [f32; 10] {
+    let mut inputs = g.inputs();
+    inputs[3..6].copy_from_slice(&prescaled(g.direction, 3));
+    inputs[6..10].copy_from_slice(&prescaled(g.coeffs, 3));
+    inputs
+}
 
 /// A decoded input: the geometry as raw f32 values (the reference's case,
 /// with the coefficients as passed to `Plane::new`) and the t range.
@@ -192,6 +204,15 @@ fn structured(b: &mut Bytes) -> Case {
     }
 }
 
+/// Whether a non-zero component is below `MIN_NORMAL_RATIO` of the largest
+/// (exactly, in f64).
+fn skewed(n: [f32; 3]) -> bool {
+    let m = n.iter().map(|x| f64::from(x.abs())).fold(0.0, f64::max);
+    let ratio = f64::from(rayhit::shapes::plane::MIN_NORMAL_RATIO);
+    n.iter()
+        .any(|&x| x != 0.0 && f64::from(x.abs()) < m * ratio)
+}
+
 /// `Plane::new`, checking that it accepts exactly the documented domain and
 /// names the first bad field otherwise (the distance test allows the
 /// constructor's rounding within 2⁻²⁰ of `MAX_COORD`).
@@ -205,6 +226,8 @@ fn make_plane(case: &Case) -> Option<Plane> {
         Some(PlaneError::OffsetNotFinite)
     } else if n == Vec3::ZERO {
         Some(PlaneError::NormalZero)
+    } else if skewed([a, b, c]) {
+        Some(PlaneError::NormalSkewed)
     } else {
         let [a, b, c] = widen([a, b, c]);
         let distance = f64::from(d).abs() / (a * a + b * b + c * c).sqrt();
@@ -266,23 +289,26 @@ fn check_spans(case: &Case, plane: &Plane, ray: &Ray, range: Interval, spans: &S
     }
 }
 
-/// Invariants 1–5 and 7 for one range: both backends, `any_hit`, the spans,
+/// Invariants 1–5 and 7 for one range: every variant, `any_hit`, the spans,
 /// the one-sided plane, and the secondary ray from the hit.
 fn check_queries(case: &Case, plane: &Plane, ray: &Ray, range: Interval) {
     let g = &case.geometry;
     let distance = |p: [f64; 3]| reference::distance_to_surface(p, g.coeffs);
 
-    // 1–3.
+    // 1–3: every variant's hit, with its backend's normal tolerance.
+    let libm = normal_tolerance::<Libm>();
     let hit = plane.closest_hit(ray, range);
+    let naive = plane.closest_hit_naive(ray, range);
     let fast = plane.closest_hit_with::<Fast>(ray, range);
-    if let Some(h) = hit {
-        let tolerance = normal_tolerance::<Libm>();
-        check_hit("closest_hit", case, ray, &h, range, tolerance, distance);
-    }
-    if let Some(h) = fast {
-        let tolerance = normal_tolerance::<Fast>();
-        let what = "closest_hit_with::<Fast>";
-        check_hit(what, case, ray, &h, range, tolerance, distance);
+    let variants = [
+        ("closest_hit", hit, libm),
+        ("closest_hit_naive", naive, libm),
+        ("closest_hit_with::<Fast>", fast, normal_tolerance::<Fast>()),
+    ];
+    for (what, h, tolerance) in variants {
+        if let Some(h) = h {
+            check_hit(what, case, ray, &h, range, tolerance, distance);
+        }
     }
 
     // 4.
@@ -323,6 +349,11 @@ fn check_queries(case: &Case, plane: &Plane, ray: &Ray, range: Interval) {
         one.closest_hit_with::<Fast>(ray, range),
         fast.filter(entering),
         "one-sided Fast hit is not the entering two-sided one over {range:?} on {case:?}"
+    );
+    assert_eq!(
+        one.closest_hit_naive(ray, range),
+        naive.filter(entering),
+        "one-sided naive hit is not the entering two-sided one over {range:?} on {case:?}"
     );
     let mut one_spans = Spans::<1>::new();
     assert!(
@@ -370,7 +401,7 @@ fn check(case: &Case, seed: u64) {
         plane.closest_hit(&ray, Interval::POSITIVE),
         reference::closest_hit(g.origin, g.direction, g.coeffs, 0.0, f64::INFINITY),
         f64::from(MAX_PLANE_DISTANCE),
-        &g.inputs(),
+        &conditioning_inputs(g),
         seed,
         reference_t,
     );

@@ -47,8 +47,8 @@ use rayhit::{
 };
 use rayhit_fuzz::{
     add_scaled, aim, check_agreement, check_crossing, check_hit, is_positive, is_raw_mode,
-    make_ray, max_abs, normalise, perpendicular_basis, position, position3, pow2, seed, snap_pow2,
-    widen, Bytes,
+    make_ray, max_abs, normalise, perpendicular_basis, position, position3, pow2, prescaled, seed,
+    snap_pow2, widen, Bytes,
 };
 use rayhit_reference::rays::SphereCase;
 use rayhit_reference::sphere as reference;
@@ -67,6 +67,29 @@ const QUADRUPLES: [[i32; 4]; 10] = [
     [15, 2, 5, 14],
     [17, 8, 9, 12],
 ];
+
+/// The largest ratio of the scene's coordinates, |o|∞ + |c|∞, to the radius
+/// for which the sphere's agreement with the reference is asserted: 2²⁰, the
+/// documented accuracy domain (D/r up to 10⁶).
+///
+/// Beyond it the conditioning tests are blind: their ±2- and ±8-ULP
+/// perturbations move the line by about k·2⁻²³ of the coordinates, more than
+/// r, and |a + δ|² − r² is then dominated by |δ|², so every perturbed ray
+/// misses and a fragile ray looks well-conditioned (a sphere of radius
+/// 0.0115 at 2·10⁵, narrower than one ULP of its coordinates, whose hit/miss
+/// answer flips with a 1-ULP move of one centre coordinate, passes both
+/// tests).
+const RESOLVABLE: f32 = 1_048_576.0;
+
+/// The geometric inputs of the conditioning tests: the reference's order
+/// (origin, direction, centre, radius) with the direction, which is
+/// scale-free, prescaled ([`prescaled`]).
+fn conditioning_inputs(g: &SphereCase) -> [f32; 10] {
+    let mut inputs = g.inputs();
+    let direction = prescaled(g.direction, 3);
+    inputs[3..6].copy_from_slice(&direction);
+    inputs
+}
 
 /// A decoded input: the geometry as raw f32 values (the reference's case)
 /// and the t range of the query.
@@ -349,7 +372,11 @@ fn check(case: &Case, seed: u64) {
         check_queries(case, &sphere, &ray, Interval::POSITIVE);
     }
 
-    // 6: agreement with the reference over (0, +∞).
+    // 6: agreement with the reference over (0, +∞), for a sphere that the
+    // conditioning tests can resolve (see RESOLVABLE).
+    if max_abs(g.origin) + max_abs(g.centre) > RESOLVABLE * g.radius {
+        return;
+    }
     let reference_t = |inputs: &[f32]| {
         let c = SphereCase::from_inputs(inputs);
         reference::closest_hit(
@@ -374,7 +401,7 @@ fn check(case: &Case, seed: u64) {
             f64::INFINITY,
         ),
         f64::INFINITY,
-        &g.inputs(),
+        &conditioning_inputs(g),
         seed,
         reference_t,
     );

@@ -15,6 +15,13 @@
 //!   centre (3), radius; plane: a, b, c, d), then `t_min`, `t_max`.
 //! - Structured: each target documents its own layout; all of them start with
 //!   a scale byte ([`Bytes::scale`]) and end with a range ([`Bytes::range`]).
+//!
+//! # What is checked
+//!
+//! Each target checks every query on the decoded range and, if that is not
+//! (0, +∞), on (0, +∞) too; agreement with the reference
+//! ([`check_agreement`]) only on (0, +∞), where the conditioning test is
+//! defined.
 
 use core::fmt::Debug;
 
@@ -388,6 +395,37 @@ pub fn check_agreement(
     );
 }
 
+/// `values` scaled by the power of two that brings the largest magnitude of
+/// `values[..leading]` into [1, 2), if that scaling is exact (no underflow);
+/// otherwise unchanged.
+///
+/// The conditioning tests move every input by a number of ULPs. For a
+/// scale-free input (a ray's direction, a plane's coefficients) that is only
+/// meaningful at a fixed scale: a zero component of a direction of
+/// magnitude 10⁻³⁸ moved by 8·2⁻¹⁴⁹ turns the ray by 10⁻⁶ radians, so every
+/// perturbed ray misses whatever the ray's fragility, and the test would
+/// call any grazing ray well-conditioned. Rayhit and the reference are both
+/// invariant under exact power-of-two scaling of these inputs, so the
+/// conditioning is computed on the scaled inputs.
+pub fn prescaled<const N: usize>(mut values: [f32; N], leading: usize) -> [f32; N] {
+    let m = values[..leading].iter().fold(0.0f32, |m, x| m.max(x.abs()));
+    if !(m > 0.0 && m.is_finite()) {
+        return values;
+    }
+    // 2^−e for m in [2^e, 2^(e+1)), from m's exponent in f64 (exact).
+    let e = ((f64::from(m).to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let factor = pow2(-e);
+    let scaled = values.map(|x| (f64::from(x) * factor) as f32);
+    let exact = values
+        .iter()
+        .zip(&scaled)
+        .all(|(&x, &y)| f64::from(y) == f64::from(x) * factor);
+    if exact {
+        values = scaled;
+    }
+    values
+}
+
 /// Whether the ray is well-conditioned with a margin: neither the report's
 /// test (±2 ULPs, [`PERTURBATIONS`] trials) nor the ±[`MARGIN_ULPS`] test
 /// ([`is_ill_conditioned_with_margin`]) finds it fragile.
@@ -418,6 +456,14 @@ pub fn is_well_conditioned(
 /// 10), and 64 of them leave no room to miss it; so a ray that passes this
 /// test is robust to every perturbation the algorithm can make, and a
 /// disagreement on it is a real error.
+///
+/// The argument needs the answer to respond about linearly to perturbations
+/// of a few ULPs, and the fuzzer found two ways it does not, which the
+/// targets exclude before calling this: scale-free inputs at a tiny
+/// magnitude, where a ULP of a zero component is a huge relative move (cured
+/// by [`prescaled`]); and a sphere narrower than the test's own perturbation
+/// of the line, which every perturbed ray jumps over (the sphere target's
+/// `RESOLVABLE`).
 pub fn is_ill_conditioned_with_margin(
     inputs: &[f32],
     seed: u64,

@@ -78,7 +78,23 @@ pub enum PlaneError {
     OffsetNotFinite,
     /// The plane lies farther than [`MAX_COORD`] from the origin.
     OffsetTooFar,
+    /// A non-zero component of (a, b, c) is smaller than [`MIN_NORMAL_RATIO`]
+    /// times the largest: its products with ray coordinates would underflow,
+    /// so f32 cannot carry the tilt it gives the plane.
+    NormalSkewed,
 }
+
+/// The smallest ratio of a non-zero normal component to the largest that a
+/// [`Plane`] accepts, 2⁻¹⁰⁰ ≈ 7.9·10⁻³¹.
+pub const MIN_NORMAL_RATIO: f32 = 7.888_609e-31;
+
+/// 2⁶⁴: lifts a subnormal coefficient exactly, before [`math::rescale_factor`].
+const TWO_TO_64: f32 = 18_446_744_073_709_551_616.0;
+
+/// The absolute error that underflow can add to the evaluation of N·p + d:
+/// four roundings of at most half the smallest subnormal each, and the
+/// stored offset's, with margin (2⁻¹⁴⁶).
+const UNDERFLOW_ERROR: f32 = 1.121e-44;
 
 impl core::fmt::Display for PlaneError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
@@ -87,6 +103,9 @@ impl core::fmt::Display for PlaneError {
             PlaneError::NormalZero => "plane normal is zero",
             PlaneError::OffsetNotFinite => "plane offset is not finite",
             PlaneError::OffsetTooFar => "plane lies farther than MAX_COORD from the origin",
+            PlaneError::NormalSkewed => {
+                "plane normal has a component below MIN_NORMAL_RATIO of the largest"
+            }
         })
     }
 }
@@ -97,8 +116,9 @@ impl Plane {
     /// The plane a·x + b·y + c·z + d = 0, two-sided. (a, b, c) need not be
     /// unit: it is rescaled by a power of two and normalised, and d with it.
     ///
-    /// Errors: a non-finite or zero (a, b, c); a non-finite d; a plane farther
-    /// than [`MAX_COORD`] from the origin.
+    /// Errors: a non-finite or zero (a, b, c); a non-zero component of
+    /// (a, b, c) below [`MIN_NORMAL_RATIO`] of the largest; a non-finite d; a
+    /// plane farther than [`MAX_COORD`] from the origin.
     pub fn new(a: f32, b: f32, c: f32, d: f32) -> Result<Plane, PlaneError> {
         let n = Vec3::new(a, b, c);
         if !n.is_finite() {
@@ -111,8 +131,21 @@ impl Plane {
         if m == 0.0 {
             return Err(PlaneError::NormalZero);
         }
-        // Rescaling (a, b, c, d) by a power of two is exact and changes nothing.
-        let s = math::rescale_factor(m);
+        // Before the rescaling, which would flush such a component to zero;
+        // |x|·2¹⁰⁰ is exact (or +∞, for an x that cannot be that small).
+        let tiny = |x: f32| x != 0.0 && math::abs(x) * (1.0 / MIN_NORMAL_RATIO) < m;
+        if tiny(a) || tiny(b) || tiny(c) {
+            return Err(PlaneError::NormalSkewed);
+        }
+        // Rescaling (a, b, c, d) by powers of two is exact and changes nothing;
+        // a subnormal largest coefficient takes two steps, since one factor
+        // cannot exceed 2¹²⁷.
+        let (n, d) = if m < f32::MIN_POSITIVE {
+            (n * TWO_TO_64, d * TWO_TO_64)
+        } else {
+            (n, d)
+        };
+        let s = math::rescale_factor(math::max_abs(n));
         let (n, d) = (n * s, d * s);
         let normal = math::unit_vector::<math::Libm>(n).ok_or(PlaneError::NormalZero)?;
         let offset = d / libm::sqrtf(n.dot(n));
@@ -240,7 +273,8 @@ impl Plane {
 
     /// Step 4: the hit at `t`. The bound on the distance of p = `ray.at(t)`
     /// from the plane as given: |fl(N·p + d)| plus the rounding of that
-    /// evaluation (γ₄ of Σ|Nᵢpᵢ| + |d|) plus the rounding of the stored N
+    /// evaluation (γ₄ of Σ|Nᵢpᵢ| + |d|, and [`UNDERFLOW_ERROR`] for products
+    /// that fall below the normal range) plus the rounding of the stored N
     /// and d against the constructor's exact plane (3u of the same), the sum
     /// inflated by (1 + γ₃) for its own roundings.
     #[inline]
@@ -248,7 +282,8 @@ impl Plane {
         let p = ray.at(t);
         let g = self.normal.dot(p) + self.offset;
         let scale = math::sum_abs(self.normal * p) + math::abs(self.offset);
-        let error = (math::abs(g) + scale * math::gamma(7)) * (1.0 + math::gamma(3));
+        let error =
+            (math::abs(g) + scale * math::gamma(7) + UNDERFLOW_ERROR) * (1.0 + math::gamma(3));
         Hit {
             t,
             normal: self.normal,
