@@ -231,10 +231,12 @@ pub fn sum_abs(v: glam::Vec3) -> f32 {
     abs(v.x) + abs(v.y) + abs(v.z)
 }
 
-/// The power of two s such that `max_abs(v)·s` lies in [1, 4): multiplying by
-/// it is exact, so it rescales a vector without changing its direction and
-/// keeps squares clear of overflow and underflow. `max_abs(v)` must be
-/// finite and non-zero.
+/// The power of two s such that m·s lies in [1, 4), for a normal m = `max_abs`
+/// of a vector: multiplying by it is exact, so it rescales the vector without
+/// changing its direction and keeps squares clear of overflow and underflow.
+/// One f32 factor cannot exceed 2¹²⁷, so a subnormal m is only lifted into
+/// [2⁻²², 2⁻¹) (squares still normal); a caller that needs [1, 4) multiplies
+/// by 2⁶⁴ first. m must be finite and non-zero.
 pub fn rescale_factor(m: f32) -> f32 {
     let biased = ((m.to_bits() >> 23) & 0xff) as i32;
     // 2^(127 − e) has the biased exponent 254 − e; clamp it into the normal

@@ -27,8 +27,8 @@ use core::fmt::Debug;
 
 use rayhit::glam::Vec3;
 use rayhit::{Hit, Interval, Ray, RayError, MAX_COORD};
-use rayhit_reference::conditioning::{is_ill_conditioned, PERTURBATIONS, THRESHOLD_ULPS};
-use rayhit_reference::ulp::{f32_spacing, step_f32, ulp_error};
+use rayhit_reference::conditioning::{is_fragile, is_ill_conditioned, PERTURBATIONS};
+use rayhit_reference::ulp::ulp_error;
 use rayhit_reference::RefHit;
 
 /// The largest error in t, in f32 ULPs of the reference t, allowed on a
@@ -469,41 +469,5 @@ pub fn is_ill_conditioned_with_margin(
     seed: u64,
     query: impl Fn(&[f32]) -> Option<f64>,
 ) -> bool {
-    let base = query(inputs);
-    let mut signs = SplitMix64(seed);
-    let mut moved = inputs.to_vec();
-    for _ in 0..MARGIN_PERTURBATIONS {
-        let bits = signs.next();
-        for (i, (m, &x)) in moved.iter_mut().zip(inputs).enumerate() {
-            let sign = if (bits >> (i % 64)) & 1 == 1 { 1 } else { -1 };
-            *m = step_f32(x, sign * MARGIN_ULPS);
-        }
-        let fragile = match (base, query(&moved)) {
-            (None, None) => false,
-            (Some(t), Some(t_moved)) => {
-                let moved_by = (t_moved - t).abs();
-                moved_by > THRESHOLD_ULPS * f32_spacing(t) || moved_by.is_nan()
-            }
-            _ => true,
-        };
-        if fragile {
-            return true;
-        }
-    }
-    false
-}
-
-/// Steele, Lea and Flood's SplitMix64: the margin test's random signs, with
-/// no dependency beyond the three crates the fuzz crate is allowed.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// The next 64 random bits.
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
+    is_fragile(inputs, MARGIN_PERTURBATIONS, MARGIN_ULPS, seed, query)
 }

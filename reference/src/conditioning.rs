@@ -48,13 +48,28 @@ pub fn is_ill_conditioned(
         perturbations >= PERTURBATIONS,
         "the conditioning test needs at least {PERTURBATIONS} perturbations, got {perturbations}"
     );
+    is_fragile(inputs, perturbations, PERTURBATION_ULPS, seed, query)
+}
+
+/// The test behind [`is_ill_conditioned`], with the size of the move as a
+/// parameter: whether `perturbations` random moves of every input by exactly
+/// `ulps` f32 steps flip hit/miss or move t by more than [`THRESHOLD_ULPS`].
+/// A fuzzer uses a larger `ulps` to pick rays that are well-conditioned with
+/// a margin. Deterministic for a given `seed`.
+pub fn is_fragile(
+    inputs: &[f32],
+    perturbations: usize,
+    ulps: i32,
+    seed: u64,
+    query: impl Fn(&[f32]) -> Option<f64>,
+) -> bool {
     let base = query(inputs);
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut moved = inputs.to_vec();
     for _ in 0..perturbations {
         for (m, &x) in moved.iter_mut().zip(inputs) {
             let sign = if rng.random::<bool>() { 1 } else { -1 };
-            *m = step_f32(x, sign * PERTURBATION_ULPS);
+            *m = step_f32(x, sign * ulps);
         }
         let fragile = match (base, query(&moved)) {
             (None, None) => false,
