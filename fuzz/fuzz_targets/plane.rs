@@ -53,6 +53,7 @@ use rayhit_fuzz::{
     make_ray, normalise, perpendicular_basis, position3, pow2, prescaled, seed, snap_pow2, widen,
     Bytes,
 };
+use rayhit_reference::measure::{reference_t, Case as _};
 use rayhit_reference::plane as reference;
 use rayhit_reference::rays::PlaneCase;
 
@@ -392,18 +393,14 @@ fn check(case: &Case, seed: u64) {
 
     // 6: agreement with the reference over (0, +∞). The core treats a
     // crossing beyond MAX_PLANE_DISTANCE as parallel, as documented.
-    let reference_t = |inputs: &[f32]| {
-        let c = PlaneCase::from_inputs(inputs);
-        reference::closest_hit(c.origin, c.direction, c.coeffs, 0.0, f64::INFINITY).map(|h| h.t)
-    };
     check_agreement(
         case,
         plane.closest_hit(&ray, Interval::POSITIVE),
-        reference::closest_hit(g.origin, g.direction, g.coeffs, 0.0, f64::INFINITY),
+        g.reference(0.0, f64::INFINITY),
         f64::from(MAX_PLANE_DISTANCE),
         &conditioning_inputs(g),
         seed,
-        reference_t,
+        reference_t::<PlaneCase>,
     );
 }
 

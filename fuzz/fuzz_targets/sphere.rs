@@ -50,6 +50,7 @@ use rayhit_fuzz::{
     make_ray, max_abs, normalise, perpendicular_basis, position, position3, pow2, prescaled, seed,
     snap_pow2, widen, Bytes,
 };
+use rayhit_reference::measure::{reference_t, Case as _};
 use rayhit_reference::rays::SphereCase;
 use rayhit_reference::sphere as reference;
 
@@ -377,33 +378,14 @@ fn check(case: &Case, seed: u64) {
     if max_abs(g.origin) + max_abs(g.centre) > RESOLVABLE * g.radius {
         return;
     }
-    let reference_t = |inputs: &[f32]| {
-        let c = SphereCase::from_inputs(inputs);
-        reference::closest_hit(
-            c.origin,
-            c.direction,
-            c.centre,
-            c.radius,
-            0.0,
-            f64::INFINITY,
-        )
-        .map(|h| h.t)
-    };
     check_agreement(
         case,
         sphere.closest_hit(&ray, Interval::POSITIVE),
-        reference::closest_hit(
-            g.origin,
-            g.direction,
-            g.centre,
-            g.radius,
-            0.0,
-            f64::INFINITY,
-        ),
+        g.reference(0.0, f64::INFINITY),
         f64::INFINITY,
         &conditioning_inputs(g),
         seed,
-        reference_t,
+        reference_t::<SphereCase>,
     );
 }
 

@@ -60,8 +60,9 @@ pub struct Truth {
     pub ill_conditioned: bool,
 }
 
-/// The closest reference t over (0, +∞), for the conditioning test.
-fn reference_t<C: Case>(inputs: &[f32]) -> Option<f64> {
+/// The closest reference t over (0, +∞) for the case with these inputs: the
+/// query the conditioning test perturbs.
+pub fn reference_t<C: Case>(inputs: &[f32]) -> Option<f64> {
     C::from_inputs(inputs)
         .reference(0.0, f64::INFINITY)
         .map(|h| h.t)
