@@ -1,0 +1,8 @@
+//! `cargo xtask ffi`.
+
+use crate::util::Result;
+
+/// Runs the task.
+pub fn run(_args: &[String]) -> Result {
+    Err("not written yet".into())
+}
