@@ -44,6 +44,7 @@
 //! | `plane` | yes | [`Plane`] (and its half-space) |
 //! | `micromath` | no | the approximate backend `math::Fast`, for explicit use |
 //! | `fast-math` | no | makes `math::Fast` the default backend |
+//! | `hw-sqrt` | no | `vsqrt.f32` for square roots on hard-float Cortex-M (same bits as libm) |
 //! | `defmt` | no | `defmt::Format` for every public type |
 //!
 //! ## The contract of every query
@@ -58,7 +59,10 @@
 //! - A [`Solid`] also answers its [`Spans`] along the ray, into a list of
 //!   fixed capacity; running out is the error [`Full`], never a truncation.
 #![no_std]
-#![forbid(unsafe_code)]
+// Unsafe code is forbidden, except the one audited `vsqrt.f32` shim in
+// `math::fpu` that the `hw-sqrt` feature compiles in.
+#![cfg_attr(not(feature = "hw-sqrt"), forbid(unsafe_code))]
+#![cfg_attr(feature = "hw-sqrt", deny(unsafe_code))]
 #![warn(missing_docs)]
 
 pub mod budget;

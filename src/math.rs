@@ -9,12 +9,18 @@
 //!
 //! | backend | `sqrt`, `div` | error |
 //! |---|---|---|
-//! | [`Libm`] (default) | `libm::sqrtf`, the `/` operator | correctly rounded (½ ULP) |
+//! | [`Libm`] (default) | [`sqrt`], the `/` operator | correctly rounded (½ ULP) |
 //! | `Fast` (feature `micromath`) | micromath's bit-trick seeds, then Newton steps | ≤ `Fast::ULPS` ULP |
 //!
 //! With the feature `fast-math`, [`DefaultBackend`] is `Fast`; otherwise it is
 //! [`Libm`]. Every intersector also has a `*_with::<B>` form that takes the
 //! backend as a type parameter, so both can be measured in one build.
+//!
+//! [`sqrt`] is `libm::sqrtf`, software on every target. With the feature
+//! `hw-sqrt`, on targets with a hard-float FPU (`target_abi = "eabihf"`, e.g.
+//! thumbv7em-none-eabihf) it is the FPU's `vsqrt.f32` instead. Both are
+//! correctly rounded, so the results are the same bits; the firmware digest
+//! check (`cargo xtask embedded`) compares them.
 
 /// The unit roundoff of f32, u = 2⁻²⁴: a correctly rounded operation has a
 /// relative error of at most u.
@@ -42,8 +48,8 @@ pub trait Backend {
     fn div(a: f32, b: f32) -> f32;
 }
 
-/// The correctly rounded backend: `libm::sqrtf` (software, the same bits on
-/// every target) and IEEE division.
+/// The correctly rounded backend: [`sqrt`] (the same bits on every target) and
+/// IEEE division.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Libm;
@@ -52,7 +58,7 @@ impl Backend for Libm {
     const ROUNDINGS: u32 = 1;
     #[inline]
     fn sqrt(x: f32) -> f32 {
-        libm::sqrtf(x)
+        sqrt(x)
     }
     #[inline]
     fn div(a: f32, b: f32) -> f32 {
@@ -87,7 +93,7 @@ impl Backend for Fast {
         use micromath::F32Ext;
         // The bit-trick seed is only meaningful for normal numbers.
         if x.is_nan() || x < f32::MIN_POSITIVE {
-            return libm::sqrtf(x);
+            return sqrt(x);
         }
         // The seed is within 3.5 % of 1/√x; three Newton steps for 1/√x
         // square the relative error each time (0.035 → 1.8e-3 → 5e-6 → 4e-11).
@@ -122,6 +128,62 @@ impl Backend for Fast {
         } else {
             q
         }
+    }
+}
+
+/// The correctly rounded square root: `libm::sqrtf`, or with the feature
+/// `hw-sqrt` on a hard-float target the FPU's `vsqrt.f32` (same bits: IEEE-754
+/// requires square root to be correctly rounded). NaN for x < 0.
+#[inline]
+pub fn sqrt(x: f32) -> f32 {
+    #[cfg(all(feature = "hw-sqrt", target_arch = "arm", target_abi = "eabihf"))]
+    {
+        fpu::sqrt(x)
+    }
+    #[cfg(not(all(feature = "hw-sqrt", target_arch = "arm", target_abi = "eabihf")))]
+    {
+        libm::sqrtf(x)
+    }
+}
+
+/// The one piece of unsafe code in the crate (DESIGN.md allows exactly this):
+/// `vsqrt.f32` by inline assembly, since `f32::sqrt` is not in `core` on
+/// stable and `libm::sqrtf` is a ~60-instruction software loop even on the
+/// M4F.
+#[cfg(all(feature = "hw-sqrt", target_arch = "arm", target_abi = "eabihf"))]
+#[allow(unsafe_code)]
+mod fpu {
+    /// √x by the FPU, correctly rounded in the FPSCR's rounding mode
+    /// (round-to-nearest unless the firmware changed it).
+    #[inline]
+    pub fn sqrt(x: f32) -> f32 {
+        let root: u32;
+        // SAFETY: the block moves x into s0, takes its square root there and
+        // moves it out: it touches no memory (`nomem`) and no stack
+        // (`nostack`), its result depends only on its input (`pure`), and
+        // it declares s0 clobbered. The eabihf ABI guarantees an enabled FPU
+        // (the runtime enables CP10/CP11 before `main`), so the instruction
+        // cannot fault. It may set FPSCR's cumulative exception bits
+        // (inexact; invalid for x < 0), which is why `preserves_flags` is not
+        // claimed; rayhit never reads them.
+        //
+        // The value travels through a core register because rustc accepts
+        // f32 operands in `sreg` only with its `vfp2` feature, which includes
+        // double precision and so is not set for the single-precision FPU of
+        // the M4F; naming s0 as a clobber needs no feature. The two `vmov`s
+        // cost a cycle each beside the 14 of `vsqrt.f32`.
+        unsafe {
+            core::arch::asm!(
+                "vmov s0, {x}",
+                "vsqrt.f32 s0, s0",
+                "vmov {root}, s0",
+                x = in(reg) x.to_bits(),
+                root = lateout(reg) root,
+                out("s0") _,
+                options(pure, nomem, nostack),
+            );
+        }
+        f32::from_bits(root)
     }
 }
 

@@ -148,7 +148,7 @@ impl Plane {
         let s = math::rescale_factor(math::max_abs(n));
         let (n, d) = (n * s, d * s);
         let normal = math::unit_vector::<math::Libm>(n).ok_or(PlaneError::NormalZero)?;
-        let offset = d / libm::sqrtf(n.dot(n));
+        let offset = d / math::sqrt(n.dot(n));
         if !offset.is_finite() || math::abs(offset) > MAX_COORD {
             return Err(PlaneError::OffsetTooFar);
         }

@@ -165,7 +165,7 @@ impl Sphere {
         if disc < 0.0 {
             return None;
         }
-        let s = libm::sqrtf(disc);
+        let s = math::sqrt(disc);
         self.first_hit::<math::Libm>(ray, range, (-b - s) * 0.5, (-b + s) * 0.5)
     }
 
@@ -190,7 +190,7 @@ impl Sphere {
             return None;
         }
         // 6. h = √h²
-        let h = libm::sqrtf(h2);
+        let h = math::sqrt(h2);
         // 7. outside: t = t_c − h; inside: t = t_c + h (both roots are kept
         //    so that a range that excludes the first still finds the second).
         // 8. the point, normal and bound.
