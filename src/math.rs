@@ -281,10 +281,15 @@ pub fn compensated_dot<const N: usize>(a: [f32; N], b: [f32; N]) -> f32 {
     sum + tail
 }
 
-/// max(|x|, |y|, |z|).
+/// max(|x|, |y|, |z|), NaN if any component is NaN.
+///
+/// Compared as integers: the bits of non-negative floats order as their
+/// values do, with NaN above infinity. That propagates NaN, and it avoids
+/// `f32::max`, which is a libm call (`fmaxf`) on cores without `vmaxnm`.
 #[inline]
 pub fn max_abs(v: glam::Vec3) -> f32 {
-    abs(v.x).max(abs(v.y)).max(abs(v.z))
+    let bits = |x: f32| x.to_bits() & 0x7fff_ffff;
+    f32::from_bits(bits(v.x).max(bits(v.y)).max(bits(v.z)))
 }
 
 /// |x| + |y| + |z|, rounded; callers inflate it by a γ factor.

@@ -79,8 +79,10 @@ impl Ray {
         if !direction.is_finite() {
             return Err(RayError::DirectionNotFinite);
         }
-        let direction = math::unit_vector::<B>(direction).ok_or(RayError::DirectionZero)?;
-        Ok(Ray { origin, direction })
+        match math::unit_vector::<B>(direction) {
+            Some(direction) => Ok(Ray { origin, direction }),
+            None => Err(RayError::DirectionZero),
+        }
     }
 
     /// The origin.

@@ -243,8 +243,10 @@ impl Sphere {
         } else {
             B::div(c, q)
         };
-        // Rounding can swap two nearly equal roots of a grazing ray.
-        Some((q.min(other), q.max(other)))
+        // Rounding can swap two nearly equal roots of a grazing ray. (Both
+        // are finite here. A comparison, not f32::min/max: those are libm
+        // calls on Cortex-M, and may order −0 and +0 differently per target.)
+        Some(if q <= other { (q, other) } else { (other, q) })
     }
 
     /// The first of the roots t0 ≤ t1 inside `range`, as a hit.

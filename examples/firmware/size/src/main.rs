@@ -1,0 +1,68 @@
+//! A code-size probe: the smallest firmware that constructs each enabled
+//! surface from run-time data and asks it the default query.
+//!
+//! `cargo xtask embedded` builds it once without features (the baseline) and
+//! once per feature set, and reports each set's `.text` and `.rodata` over the
+//! baseline in `target/embedded/size.csv`. Inputs and outputs pass through
+//! `black_box`, so nothing is folded away at compile time and nothing is
+//! dropped as unused: what remains is what a firmware calling these queries
+//! pays for.
+#![no_std]
+#![no_main]
+
+use core::hint::black_box;
+use cortex_m_rt::entry;
+
+/// Twelve floats that the compiler cannot see through: a ray, a sphere and a
+/// plane, as a firmware would receive them from a sensor or a table.
+static INPUT: [f32; 13] = [
+    0.0, 0.0, -5.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0,
+];
+
+#[entry]
+fn main() -> ! {
+    probe(black_box(&INPUT));
+    loop {
+        core::hint::spin_loop();
+    }
+}
+
+#[cfg(not(any(feature = "sphere", feature = "plane")))]
+fn probe(v: &[f32; 13]) {
+    black_box(v);
+}
+
+#[cfg(any(feature = "sphere", feature = "plane"))]
+fn probe(v: &[f32; 13]) {
+    use rayhit::{glam::Vec3, Interval, Ray, Surface};
+    let Ok(ray) = Ray::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])) else {
+        return;
+    };
+    #[cfg(feature = "sphere")]
+    if let Ok(sphere) = rayhit::Sphere::new(Vec3::new(v[6], v[7], v[8]), v[9]) {
+        consume(sphere.closest_hit(&ray, Interval::POSITIVE));
+    }
+    #[cfg(feature = "plane")]
+    if let Ok(plane) = rayhit::Plane::new(v[10], v[11], v[12], v[9]) {
+        consume(plane.closest_hit(&ray, Interval::POSITIVE));
+    }
+}
+
+/// Every field of the hit, as a firmware would use it, one scalar at a time
+/// (passing the whole `Option<Hit>` to `black_box` would measure a memcpy).
+#[cfg(any(feature = "sphere", feature = "plane"))]
+fn consume(hit: Option<rayhit::Hit>) {
+    if let Some(hit) = hit {
+        for x in [hit.t, hit.normal.x, hit.normal.y, hit.normal.z, hit.error] {
+            black_box(x);
+        }
+        black_box(hit.entering);
+    }
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {
+        core::hint::spin_loop();
+    }
+}
