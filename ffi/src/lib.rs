@@ -1,0 +1,63 @@
+//! # rayhit-ffi
+//!
+//! The C API of rayhit: a `no_std` static library (`librayhit_ffi.a`) and
+//! its header `include/rayhit.h`, generated from this crate by cbindgen.
+//!
+//! - **Records** ([`record`]): plain `#[repr(C)]` data that C fills in. A
+//!   shape is a [`rh_shape`]: a `u32` tag naming its family, `u32` flags, and
+//!   a union of the families' parameters. Nothing C writes is read as a Rust
+//!   enum or `bool`, so every bit pattern a C program can store is a status,
+//!   never undefined behaviour.
+//! - **Queries** ([`query`]): the closest hit over an array of shapes
+//!   ([`rh_intersect`]), whether any shape is crossed ([`rh_any_hit`]), one
+//!   call per family on its own parameters ([`rh_sphere_intersect`],
+//!   [`rh_plane_intersect`]), and the validation of a record alone
+//!   ([`rh_shape_check`]).
+//! - **Statuses** ([`status`]): every call returns an [`rh_status`]: a hit,
+//!   a miss, or the reason its input was refused. Shapes and rays go through
+//!   rayhit's constructors on every call, and each of their typed errors has
+//!   its own status.
+//!
+//! The library has no global state, allocates nothing and never panics on
+//! any input; a call's time is bounded by [`RH_MAX_SHAPES`] constant-time
+//! shape queries. The panic handler (feature `panic-handler`) traps, so that
+//! no unwinding can cross into C even if a panic were reached.
+//!
+//! ## Features
+//!
+//! | feature | default | what it does |
+//! |---|---|---|
+//! | `sphere` | yes | spheres (`rayhit/sphere`) |
+//! | `plane` | yes | planes (`rayhit/plane`) |
+//! | `panic-handler` | yes | the library's own trapping `#[panic_handler]`, for the static library |
+//! | `std` | no | links std, for host programs that use the rlib; implies std's panic handler |
+//!
+//! A family left out keeps its functions and tag, which then answer
+//! [`rh_status::RH_ERR_NOT_COMPILED_IN`]: the header is the same for every
+//! build.
+#![no_std]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(missing_docs)]
+#![warn(clippy::undocumented_unsafe_blocks)]
+// The C names are the Rust names, so that the header and these docs agree.
+#![allow(non_camel_case_types)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+pub mod query;
+pub mod record;
+pub mod status;
+
+pub use query::{
+    rh_any_hit, rh_family_available, rh_intersect, rh_plane_intersect, rh_shape_check,
+    rh_sphere_intersect, rh_status_name,
+};
+pub use record::{
+    rh_hit, rh_plane, rh_ray, rh_shape, rh_shape_data, rh_sphere, rh_vec3, RH_FLAG_ONE_SIDED,
+    RH_MAX_SHAPES, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SPHERE,
+};
+pub use status::rh_status;
+
+#[cfg(all(feature = "panic-handler", not(feature = "std"), not(test)))]
+mod panic_handler;

@@ -1,0 +1,371 @@
+//! The plain data C passes in and gets back, and its validation through
+//! rayhit's constructors.
+//!
+//! Every field is a `float` or a `uint32_t` (or, in the output, a `bool`
+//! the library writes), so every record is 4-byte aligned on every target,
+//! and any bits C stores in an input record are a valid value of it: a bad
+//! value is a status, never undefined behaviour.
+
+use crate::status::rh_status::{self, *};
+use rayhit::glam::Vec3;
+#[cfg(any(feature = "sphere", feature = "plane"))]
+use rayhit::Surface;
+use rayhit::{Hit, Interval, Ray};
+
+/// The most shapes one call accepts: 1024.
+///
+/// A call validates and queries each shape in turn (a linear scan, each step
+/// of constant worst-case time), so this bound is what makes the worst-case
+/// time of every call a constant that firmware can budget for. Scenes larger
+/// than this want a bounding-volume hierarchy rather than a scan. It also
+/// keeps every shape index well inside `uint32_t`.
+pub const RH_MAX_SHAPES: usize = 1024;
+
+/// Tag of a sphere record: `rh_shape.data.sphere`. Tag 0 is no family, so a
+/// zero-filled record is refused (`RH_ERR_UNKNOWN_TAG`).
+pub const RH_SHAPE_SPHERE: u32 = 1;
+
+/// Tag of a plane record: `rh_shape.data.plane`.
+pub const RH_SHAPE_PLANE: u32 = 2;
+
+/// Flag: cull back faces. A ray crossing the surface along its normal (from
+/// the inside of the half-space, for a plane) does not hit it. Taken by
+/// planes; any other family refuses it with `RH_ERR_BAD_FLAGS`.
+pub const RH_FLAG_ONE_SIDED: u32 = 1 << 0;
+
+/// The size of a shape record's payload in 32-bit words: 12 (48 bytes).
+///
+/// The payload is sized for the largest fixed-size closed form planned (a
+/// quadric's ten coefficients), with room to spare, so that families added
+/// later fit in the same 56-byte record; families with variable-size data
+/// (polygons, CSG programs) will carry a pointer and a count in it.
+pub const RH_SHAPE_PAYLOAD_WORDS: usize = 12;
+
+/// A point or a vector.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_vec3 {
+    /// The x component.
+    pub x: f32,
+    /// The y component.
+    pub y: f32,
+    /// The z component.
+    pub z: f32,
+}
+
+/// A ray `origin + t * direction`.
+///
+/// The direction need not be unit length: the library normalises it, so
+/// every t it reports is a distance along the ray. Validated on every call:
+/// the origin must be finite and within 2^40 of zero in each component, the
+/// direction finite and not zero.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_ray {
+    /// Where the ray starts.
+    pub origin: rh_vec3,
+    /// Which way it goes; any non-zero finite length.
+    pub direction: rh_vec3,
+}
+
+/// A solid ball: the points within `radius` of `centre`.
+///
+/// Validated on every call: the centre finite and within 2^40 of zero in
+/// each component, the radius finite, in [2^-40, 2^40].
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_sphere {
+    /// The centre.
+    pub centre: rh_vec3,
+    /// The radius.
+    pub radius: f32,
+}
+
+/// The plane `a*x + b*y + c*z + d = 0`, and the half-space
+/// `a*x + b*y + c*z + d <= 0` below it. (a, b, c) is the outward normal, of
+/// any non-zero length.
+///
+/// Validated on every call: all four finite, (a, b, c) not zero and no
+/// non-zero component below 2^-100 of the largest, and the plane within 2^40
+/// of the origin.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_plane {
+    /// The normal's x coefficient.
+    pub a: f32,
+    /// The normal's y coefficient.
+    pub b: f32,
+    /// The normal's z coefficient.
+    pub c: f32,
+    /// The offset.
+    pub d: f32,
+}
+
+/// The parameters of a shape: the member named by `rh_shape.tag`.
+///
+/// Only that member is read, so only it need be initialised. `words` fixes
+/// the payload's size for every family to come (`RH_SHAPE_PAYLOAD_WORDS`).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub union rh_shape_data {
+    /// With `RH_SHAPE_SPHERE`.
+    pub sphere: rh_sphere,
+    /// With `RH_SHAPE_PLANE`.
+    pub plane: rh_plane,
+    /// The payload as raw words; no family reads it.
+    pub words: [u32; RH_SHAPE_PAYLOAD_WORDS],
+}
+
+/// One shape: a family tag, flags and the family's parameters (56 bytes,
+/// 4-byte aligned, on every target).
+///
+/// Set `tag` to an `RH_SHAPE_*` value and fill the union member it names.
+/// Every call validates every record it reads, so a record needs no setup
+/// and may be changed between calls (not during one).
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct rh_shape {
+    /// `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, ...: which member of `data`.
+    /// Any other value is `RH_ERR_UNKNOWN_TAG`.
+    pub tag: u32,
+    /// `RH_FLAG_*` bits the family takes; 0 for none. Others are
+    /// `RH_ERR_BAD_FLAGS`.
+    pub flags: u32,
+    /// The parameters.
+    pub data: rh_shape_data,
+}
+
+/// A crossing of the ray with a shape.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_hit {
+    /// The distance along the ray, strictly inside (`t_min`, `t_max`);
+    /// always finite.
+    pub t: f32,
+    /// The hit point `origin + t * unit_direction` as the library computes
+    /// it (one product and one sum per component, no fused multiply-add,
+    /// with the direction it normalised): the point `error` speaks of.
+    pub point: rh_vec3,
+    /// The unit geometric normal, facing out of the solid (for a plane,
+    /// along (a, b, c)) whichever side the ray came from. Unit to within
+    /// 6 * 2^-24.
+    pub normal: rh_vec3,
+    /// A conservative bound on the distance from `point` to the exact
+    /// surface: `point` moved by more than `error` along `normal` (or
+    /// against it) is strictly outside (or inside), so a secondary ray
+    /// started there does not hit the surface again at t = 0. Finite and
+    /// >= 0.
+    pub error: f32,
+    /// The index of the shape hit in the array passed in (0 for the
+    /// one-shape calls). On equal t the lowest index wins.
+    pub shape: u32,
+    /// Whether the ray enters the solid here (crosses against the normal).
+    pub entering: bool,
+}
+
+// The layout the header promises, on every target.
+const _: () = {
+    use core::mem::{align_of, size_of};
+    assert!(size_of::<rh_vec3>() == 12 && align_of::<rh_vec3>() == 4);
+    assert!(size_of::<rh_ray>() == 24 && align_of::<rh_ray>() == 4);
+    assert!(size_of::<rh_sphere>() == 16 && align_of::<rh_sphere>() == 4);
+    assert!(size_of::<rh_plane>() == 16 && align_of::<rh_plane>() == 4);
+    assert!(size_of::<rh_shape_data>() == 4 * RH_SHAPE_PAYLOAD_WORDS);
+    assert!(size_of::<rh_shape>() == 56 && align_of::<rh_shape>() == 4);
+    assert!(size_of::<rh_hit>() == 40 && align_of::<rh_hit>() == 4);
+    assert!(RH_MAX_SHAPES <= u32::MAX as usize);
+};
+
+impl rh_vec3 {
+    /// The vector from its components.
+    pub const fn new(x: f32, y: f32, z: f32) -> rh_vec3 {
+        rh_vec3 { x, y, z }
+    }
+}
+
+impl From<rh_vec3> for Vec3 {
+    fn from(v: rh_vec3) -> Vec3 {
+        Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+impl From<Vec3> for rh_vec3 {
+    fn from(v: Vec3) -> rh_vec3 {
+        rh_vec3::new(v.x, v.y, v.z)
+    }
+}
+
+impl rh_ray {
+    /// The validated ray, or the status of [`Ray::new`]'s error.
+    pub fn validate(&self) -> Result<Ray, rh_status> {
+        Ok(Ray::new(self.origin.into(), self.direction.into())?)
+    }
+}
+
+impl rh_shape {
+    /// A sphere record, its payload's other words zero.
+    pub fn sphere(sphere: rh_sphere) -> rh_shape {
+        let mut data = rh_shape_data {
+            words: [0; RH_SHAPE_PAYLOAD_WORDS],
+        };
+        data.sphere = sphere;
+        rh_shape {
+            tag: RH_SHAPE_SPHERE,
+            flags: 0,
+            data,
+        }
+    }
+
+    /// A plane record with `flags`, its payload's other words zero.
+    pub fn plane(plane: rh_plane, flags: u32) -> rh_shape {
+        let mut data = rh_shape_data {
+            words: [0; RH_SHAPE_PAYLOAD_WORDS],
+        };
+        data.plane = plane;
+        rh_shape {
+            tag: RH_SHAPE_PLANE,
+            flags,
+            data,
+        }
+    }
+
+    /// The validated shape, or why not: in this order, an unknown tag, a
+    /// family not compiled in, flags the family does not take, and the
+    /// family constructor's error.
+    ///
+    /// # Safety
+    ///
+    /// The member of `data` that `tag` names must be initialised (a record
+    /// made by [`rh_shape::sphere`] or [`rh_shape::plane`], or filled in by
+    /// C as `rh_shape` documents).
+    pub(crate) unsafe fn validate(&self) -> Result<Shape, rh_status> {
+        match self.tag {
+            // SAFETY: the tag names the sphere member, which the caller
+            // initialised; its fields are f32, for which every initialised
+            // bit pattern is valid.
+            RH_SHAPE_SPHERE => unsafe { self.data.sphere }.validate(self.flags),
+            // SAFETY: as above, for the plane member.
+            RH_SHAPE_PLANE => unsafe { self.data.plane }.validate(self.flags),
+            _ => Err(RH_ERR_UNKNOWN_TAG),
+        }
+    }
+}
+
+/// `RH_ERR_BAD_FLAGS` unless `flags` uses only the bits in `allowed`.
+#[cfg_attr(not(any(feature = "sphere", feature = "plane")), allow(dead_code))]
+fn check_flags(flags: u32, allowed: u32) -> Result<(), rh_status> {
+    if flags & !allowed == 0 {
+        Ok(())
+    } else {
+        Err(RH_ERR_BAD_FLAGS)
+    }
+}
+
+impl rh_sphere {
+    /// The validated sphere (spheres take no flags), or the status of the
+    /// refusal: `RH_ERR_NOT_COMPILED_IN` without the `sphere` feature.
+    pub(crate) fn validate(&self, flags: u32) -> Result<Shape, rh_status> {
+        #[cfg(feature = "sphere")]
+        {
+            check_flags(flags, 0)?;
+            let sphere = rayhit::Sphere::new(self.centre.into(), self.radius)?;
+            Ok(Shape::Sphere(sphere))
+        }
+        #[cfg(not(feature = "sphere"))]
+        {
+            let _ = (self, flags);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    }
+}
+
+impl rh_plane {
+    /// The validated plane, one-sided if `flags` has `RH_FLAG_ONE_SIDED`, or
+    /// the status of the refusal: `RH_ERR_NOT_COMPILED_IN` without the
+    /// `plane` feature.
+    pub(crate) fn validate(&self, flags: u32) -> Result<Shape, rh_status> {
+        #[cfg(feature = "plane")]
+        {
+            check_flags(flags, RH_FLAG_ONE_SIDED)?;
+            let plane = rayhit::Plane::new(self.a, self.b, self.c, self.d)?;
+            Ok(Shape::Plane(if flags & RH_FLAG_ONE_SIDED != 0 {
+                plane.one_sided()
+            } else {
+                plane
+            }))
+        }
+        #[cfg(not(feature = "plane"))]
+        {
+            let _ = (self, flags);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    }
+}
+
+/// A validated shape of any family compiled in.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Shape {
+    /// A sphere.
+    #[cfg(feature = "sphere")]
+    Sphere(rayhit::Sphere),
+    /// A plane, possibly one-sided.
+    #[cfg(feature = "plane")]
+    Plane(rayhit::Plane),
+}
+
+impl Shape {
+    /// rayhit's closest hit of this shape.
+    #[cfg_attr(
+        not(any(feature = "sphere", feature = "plane")),
+        allow(unused_variables)
+    )]
+    pub(crate) fn closest_hit(&self, ray: &Ray, range: Interval) -> Option<Hit> {
+        match *self {
+            #[cfg(feature = "sphere")]
+            Shape::Sphere(s) => s.closest_hit(ray, range),
+            #[cfg(feature = "plane")]
+            Shape::Plane(p) => p.closest_hit(ray, range),
+        }
+    }
+
+    /// rayhit's any-hit test of this shape.
+    #[cfg_attr(
+        not(any(feature = "sphere", feature = "plane")),
+        allow(unused_variables)
+    )]
+    pub(crate) fn any_hit(&self, ray: &Ray, range: Interval) -> bool {
+        match *self {
+            #[cfg(feature = "sphere")]
+            Shape::Sphere(s) => s.any_hit(ray, range),
+            #[cfg(feature = "plane")]
+            Shape::Plane(p) => p.any_hit(ray, range),
+        }
+    }
+}
+
+impl rh_hit {
+    /// The record of rayhit's `hit` of `ray` on shape number `shape`.
+    pub fn new(hit: Hit, ray: &Ray, shape: u32) -> rh_hit {
+        rh_hit {
+            t: hit.t,
+            point: hit.point(ray).into(),
+            normal: hit.normal.into(),
+            error: hit.error,
+            shape,
+            entering: hit.entering,
+        }
+    }
+}
+
+/// The validated range (`t_min`, `t_max`): `RH_ERR_RANGE_NAN` if either is
+/// NaN, `RH_ERR_RANGE_EMPTY` unless `t_min < t_max`. Infinite bounds are
+/// allowed.
+pub fn validate_range(t_min: f32, t_max: f32) -> Result<Interval, rh_status> {
+    if t_min.is_nan() || t_max.is_nan() {
+        Err(RH_ERR_RANGE_NAN)
+    } else if t_min >= t_max {
+        Err(RH_ERR_RANGE_EMPTY)
+    } else {
+        Ok(Interval::new(t_min, t_max))
+    }
+}

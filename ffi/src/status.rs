@@ -1,0 +1,203 @@
+//! What every call returns: a hit, a miss, or why its input was refused.
+
+use core::ffi::CStr;
+
+/// The result of every call. `RH_OK` and `RH_MISS` are answers; every other
+/// value is an error, and a call that returns one has written nothing.
+///
+/// The values are stable and grouped by what was refused: 2-15 the call's
+/// own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
+/// family of surfaces (48 spheres, 64 planes; later families take the next
+/// blocks). Each value of a family's block is one of rayhit's typed
+/// constructor errors for that family.
+///
+/// A call checks its inputs in a documented order (see `rh_intersect`) and
+/// returns the status of the first refusal, so equal inputs give equal
+/// statuses on every target.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum rh_status {
+    /// The query found a hit and wrote it to `*out_hit`; for `rh_any_hit`,
+    /// some shape is crossed inside the range; for `rh_shape_check`, the
+    /// record is valid.
+    RH_OK = 0,
+    /// The query ran on valid input and found no crossing inside the range.
+    /// `*out_hit` is unchanged. Not an error.
+    RH_MISS = 1,
+
+    /// A required pointer is NULL. (`shapes` may be NULL only when `count`
+    /// is 0.)
+    RH_ERR_NULL_POINTER = 2,
+    /// A pointer is not aligned for its type. Every record is 4-byte
+    /// aligned on every target (its fields are `float`s and `uint32_t`s,
+    /// and `rh_hit.entering` is padded), so every pointer must be a
+    /// multiple of 4.
+    RH_ERR_MISALIGNED = 3,
+    /// `count` exceeds `RH_MAX_SHAPES`.
+    RH_ERR_TOO_MANY_SHAPES = 4,
+    /// `t_min` or `t_max` is NaN.
+    RH_ERR_RANGE_NAN = 5,
+    /// `t_min >= t_max`: the range (`t_min`, `t_max`) is empty or inverted.
+    RH_ERR_RANGE_EMPTY = 6,
+
+    /// A component of the ray's origin is NaN or infinite.
+    RH_ERR_RAY_ORIGIN_NOT_FINITE = 16,
+    /// A component of the ray's origin exceeds rayhit's `MAX_COORD` (2^40)
+    /// in magnitude.
+    RH_ERR_RAY_ORIGIN_TOO_FAR = 17,
+    /// A component of the ray's direction is NaN or infinite.
+    RH_ERR_RAY_DIRECTION_NOT_FINITE = 18,
+    /// The ray's direction is the zero vector.
+    RH_ERR_RAY_DIRECTION_ZERO = 19,
+
+    /// The record's tag names no family of surfaces this header knows.
+    RH_ERR_UNKNOWN_TAG = 32,
+    /// The record's family (or the called function's) was left out of this
+    /// build of the library by its cargo features.
+    RH_ERR_NOT_COMPILED_IN = 33,
+    /// A flag bit is set that is undefined, or that the shape's family does
+    /// not take (`RH_FLAG_ONE_SIDED` on a sphere).
+    RH_ERR_BAD_FLAGS = 34,
+
+    /// A component of the sphere's centre is NaN or infinite.
+    RH_ERR_SPHERE_CENTRE_NOT_FINITE = 48,
+    /// A component of the sphere's centre exceeds `MAX_COORD` in magnitude.
+    RH_ERR_SPHERE_CENTRE_TOO_FAR = 49,
+    /// The sphere's radius is NaN or infinite.
+    RH_ERR_SPHERE_RADIUS_NOT_FINITE = 50,
+    /// The sphere's radius is zero or negative.
+    RH_ERR_SPHERE_RADIUS_NOT_POSITIVE = 51,
+    /// The sphere's radius is below rayhit's `MIN_RADIUS` (2^-40).
+    RH_ERR_SPHERE_RADIUS_TOO_SMALL = 52,
+    /// The sphere's radius exceeds `MAX_COORD`.
+    RH_ERR_SPHERE_RADIUS_TOO_LARGE = 53,
+
+    /// A coefficient of the plane's normal (a, b, c) is NaN or infinite.
+    RH_ERR_PLANE_NORMAL_NOT_FINITE = 64,
+    /// The plane's normal (a, b, c) is the zero vector.
+    RH_ERR_PLANE_NORMAL_ZERO = 65,
+    /// The plane's offset d is NaN or infinite.
+    RH_ERR_PLANE_OFFSET_NOT_FINITE = 66,
+    /// The plane lies farther than `MAX_COORD` from the origin.
+    RH_ERR_PLANE_OFFSET_TOO_FAR = 67,
+    /// A non-zero coefficient of (a, b, c) is below 2^-100 of the largest:
+    /// f32 cannot carry the tilt it gives the plane.
+    RH_ERR_PLANE_NORMAL_SKEWED = 68,
+}
+
+use rh_status::*;
+
+impl rh_status {
+    /// The status whose value is `code`, if there is one.
+    pub fn from_code(code: u32) -> Option<rh_status> {
+        Some(match code {
+            0 => RH_OK,
+            1 => RH_MISS,
+            2 => RH_ERR_NULL_POINTER,
+            3 => RH_ERR_MISALIGNED,
+            4 => RH_ERR_TOO_MANY_SHAPES,
+            5 => RH_ERR_RANGE_NAN,
+            6 => RH_ERR_RANGE_EMPTY,
+            16 => RH_ERR_RAY_ORIGIN_NOT_FINITE,
+            17 => RH_ERR_RAY_ORIGIN_TOO_FAR,
+            18 => RH_ERR_RAY_DIRECTION_NOT_FINITE,
+            19 => RH_ERR_RAY_DIRECTION_ZERO,
+            32 => RH_ERR_UNKNOWN_TAG,
+            33 => RH_ERR_NOT_COMPILED_IN,
+            34 => RH_ERR_BAD_FLAGS,
+            48 => RH_ERR_SPHERE_CENTRE_NOT_FINITE,
+            49 => RH_ERR_SPHERE_CENTRE_TOO_FAR,
+            50 => RH_ERR_SPHERE_RADIUS_NOT_FINITE,
+            51 => RH_ERR_SPHERE_RADIUS_NOT_POSITIVE,
+            52 => RH_ERR_SPHERE_RADIUS_TOO_SMALL,
+            53 => RH_ERR_SPHERE_RADIUS_TOO_LARGE,
+            64 => RH_ERR_PLANE_NORMAL_NOT_FINITE,
+            65 => RH_ERR_PLANE_NORMAL_ZERO,
+            66 => RH_ERR_PLANE_OFFSET_NOT_FINITE,
+            67 => RH_ERR_PLANE_OFFSET_TOO_FAR,
+            68 => RH_ERR_PLANE_NORMAL_SKEWED,
+            _ => return None,
+        })
+    }
+
+    /// Whether this is an error (neither `RH_OK` nor `RH_MISS`).
+    pub fn is_error(self) -> bool {
+        !matches!(self, RH_OK | RH_MISS)
+    }
+
+    /// The constant's name, as written in the header.
+    pub fn name(self) -> &'static CStr {
+        match self {
+            RH_OK => c"RH_OK",
+            RH_MISS => c"RH_MISS",
+            RH_ERR_NULL_POINTER => c"RH_ERR_NULL_POINTER",
+            RH_ERR_MISALIGNED => c"RH_ERR_MISALIGNED",
+            RH_ERR_TOO_MANY_SHAPES => c"RH_ERR_TOO_MANY_SHAPES",
+            RH_ERR_RANGE_NAN => c"RH_ERR_RANGE_NAN",
+            RH_ERR_RANGE_EMPTY => c"RH_ERR_RANGE_EMPTY",
+            RH_ERR_RAY_ORIGIN_NOT_FINITE => c"RH_ERR_RAY_ORIGIN_NOT_FINITE",
+            RH_ERR_RAY_ORIGIN_TOO_FAR => c"RH_ERR_RAY_ORIGIN_TOO_FAR",
+            RH_ERR_RAY_DIRECTION_NOT_FINITE => c"RH_ERR_RAY_DIRECTION_NOT_FINITE",
+            RH_ERR_RAY_DIRECTION_ZERO => c"RH_ERR_RAY_DIRECTION_ZERO",
+            RH_ERR_UNKNOWN_TAG => c"RH_ERR_UNKNOWN_TAG",
+            RH_ERR_NOT_COMPILED_IN => c"RH_ERR_NOT_COMPILED_IN",
+            RH_ERR_BAD_FLAGS => c"RH_ERR_BAD_FLAGS",
+            RH_ERR_SPHERE_CENTRE_NOT_FINITE => c"RH_ERR_SPHERE_CENTRE_NOT_FINITE",
+            RH_ERR_SPHERE_CENTRE_TOO_FAR => c"RH_ERR_SPHERE_CENTRE_TOO_FAR",
+            RH_ERR_SPHERE_RADIUS_NOT_FINITE => c"RH_ERR_SPHERE_RADIUS_NOT_FINITE",
+            RH_ERR_SPHERE_RADIUS_NOT_POSITIVE => c"RH_ERR_SPHERE_RADIUS_NOT_POSITIVE",
+            RH_ERR_SPHERE_RADIUS_TOO_SMALL => c"RH_ERR_SPHERE_RADIUS_TOO_SMALL",
+            RH_ERR_SPHERE_RADIUS_TOO_LARGE => c"RH_ERR_SPHERE_RADIUS_TOO_LARGE",
+            RH_ERR_PLANE_NORMAL_NOT_FINITE => c"RH_ERR_PLANE_NORMAL_NOT_FINITE",
+            RH_ERR_PLANE_NORMAL_ZERO => c"RH_ERR_PLANE_NORMAL_ZERO",
+            RH_ERR_PLANE_OFFSET_NOT_FINITE => c"RH_ERR_PLANE_OFFSET_NOT_FINITE",
+            RH_ERR_PLANE_OFFSET_TOO_FAR => c"RH_ERR_PLANE_OFFSET_TOO_FAR",
+            RH_ERR_PLANE_NORMAL_SKEWED => c"RH_ERR_PLANE_NORMAL_SKEWED",
+        }
+    }
+}
+
+/// Each of rayhit's ray errors has its status. The match has no wildcard,
+/// so an error added to rayhit fails this build until it has one.
+impl From<rayhit::RayError> for rh_status {
+    fn from(error: rayhit::RayError) -> rh_status {
+        use rayhit::RayError as E;
+        match error {
+            E::OriginNotFinite => RH_ERR_RAY_ORIGIN_NOT_FINITE,
+            E::OriginTooFar => RH_ERR_RAY_ORIGIN_TOO_FAR,
+            E::DirectionNotFinite => RH_ERR_RAY_DIRECTION_NOT_FINITE,
+            E::DirectionZero => RH_ERR_RAY_DIRECTION_ZERO,
+        }
+    }
+}
+
+/// Each of rayhit's sphere errors has its status (no wildcard, as above).
+#[cfg(feature = "sphere")]
+impl From<rayhit::SphereError> for rh_status {
+    fn from(error: rayhit::SphereError) -> rh_status {
+        use rayhit::SphereError as E;
+        match error {
+            E::CentreNotFinite => RH_ERR_SPHERE_CENTRE_NOT_FINITE,
+            E::CentreTooFar => RH_ERR_SPHERE_CENTRE_TOO_FAR,
+            E::RadiusNotFinite => RH_ERR_SPHERE_RADIUS_NOT_FINITE,
+            E::RadiusNotPositive => RH_ERR_SPHERE_RADIUS_NOT_POSITIVE,
+            E::RadiusTooSmall => RH_ERR_SPHERE_RADIUS_TOO_SMALL,
+            E::RadiusTooLarge => RH_ERR_SPHERE_RADIUS_TOO_LARGE,
+        }
+    }
+}
+
+/// Each of rayhit's plane errors has its status (no wildcard, as above).
+#[cfg(feature = "plane")]
+impl From<rayhit::PlaneError> for rh_status {
+    fn from(error: rayhit::PlaneError) -> rh_status {
+        use rayhit::PlaneError as E;
+        match error {
+            E::NormalNotFinite => RH_ERR_PLANE_NORMAL_NOT_FINITE,
+            E::NormalZero => RH_ERR_PLANE_NORMAL_ZERO,
+            E::OffsetNotFinite => RH_ERR_PLANE_OFFSET_NOT_FINITE,
+            E::OffsetTooFar => RH_ERR_PLANE_OFFSET_TOO_FAR,
+            E::NormalSkewed => RH_ERR_PLANE_NORMAL_SKEWED,
+        }
+    }
+}
