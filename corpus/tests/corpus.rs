@@ -1,0 +1,347 @@
+//! The corpus has the properties the firmware's digests rely on: enough
+//! queries of every kind, hits and misses in quantity, near and far, and a
+//! digest that sees every bit of every answer. No digest value is written
+//! down here: the host's digests are whatever this crate computes, and
+//! `cargo xtask embedded` compares the firmware's with them.
+
+use rayhit::glam::Vec3;
+use rayhit::{Hit, Interval, Spans, Surface};
+use rayhit_corpus::plane::{self, PlaneQuery};
+use rayhit_corpus::sphere::{self, SphereQuery};
+use rayhit_corpus::{digests, visit, Answer, Digest, Family, Summary, Visitor, MIN_QUERIES};
+
+/// Every (family, variant) summary.
+fn summaries() -> Vec<(&'static str, &'static str, Summary)> {
+    let mut all = Vec::new();
+    digests(|family, variant, summary| all.push((family, variant, summary)));
+    all
+}
+
+#[test]
+fn every_family_has_enough_queries_and_unique_variant_names() {
+    struct Check(Vec<&'static str>);
+    impl Visitor for Check {
+        fn family<Q>(&mut self, family: &Family<Q>) {
+            assert!(
+                family.len >= MIN_QUERIES,
+                "{}: {} queries",
+                family.name,
+                family.len
+            );
+            assert_eq!(family.queries().count(), family.len as usize);
+            let mut names: Vec<_> = family.variants.iter().map(|v| v.name).collect();
+            names.sort_unstable();
+            names.dedup();
+            assert_eq!(
+                names.len(),
+                family.variants.len(),
+                "{}: duplicate variant",
+                family.name
+            );
+            for required in ["robust", "naive", "fast_math", "any_hit", "spans"] {
+                assert!(
+                    family.variant(required).is_some(),
+                    "{}: no {required}",
+                    family.name
+                );
+            }
+            self.0.push(family.name);
+        }
+    }
+    let mut check = Check(Vec::new());
+    visit(&mut check);
+    assert_eq!(check.0, ["sphere", "plane"]);
+}
+
+#[test]
+fn every_variant_has_hits_and_misses_in_quantity() {
+    for (family, variant, s) in summaries() {
+        let misses = s.queries - s.hits;
+        assert!(
+            s.hits >= s.queries / 5 && misses >= s.queries / 5,
+            "{family} {variant}: {} hits, {misses} misses of {}",
+            s.hits,
+            s.queries
+        );
+    }
+}
+
+#[test]
+fn the_corpus_and_its_digests_are_reproducible() {
+    assert_eq!(summaries(), summaries());
+    for i in [0, 1, 7, 500, 1023] {
+        assert_eq!(sphere::query(i), sphere::query(i));
+        assert_eq!(plane::query(i), plane::query(i));
+    }
+    // Different variants answer differently somewhere (the digest is not
+    // blind to the answers), and the two textbook sphere forms, which are
+    // the same arithmetic scaled by powers of two, answer identically.
+    let all = summaries();
+    let digest = |f: &str, v: &str| all.iter().find(|s| s.0 == f && s.1 == v).unwrap().2.digest;
+    assert_ne!(digest("sphere", "naive"), digest("sphere", "robust"));
+    assert_ne!(digest("plane", "naive"), digest("plane", "robust"));
+    assert_eq!(digest("sphere", "naive"), digest("sphere", "early_reject"));
+}
+
+/// The digest of a sequence of answers.
+fn digest_of(answers: &[Answer]) -> Digest {
+    let mut d = Digest::EMPTY;
+    for a in answers {
+        d.answer(a);
+    }
+    d
+}
+
+#[test]
+fn the_digest_changes_when_any_bit_of_any_answer_changes() {
+    let query = sphere::FAMILY
+        .queries()
+        .find(|q| q.kind == "aimed")
+        .unwrap();
+    let robust = sphere::FAMILY.variant("robust").unwrap();
+    let Answer::Closest(Some(hit)) = (robust.run)(&query) else {
+        panic!("the first aimed query hits");
+    };
+    let base = [Answer::Closest(None), Answer::Closest(Some(hit))];
+    let reference = digest_of(&base);
+
+    // Every bit of t, the normal and the error bound, one at a time.
+    let flip = |x: f32, bit: u32| f32::from_bits(x.to_bits() ^ (1 << bit));
+    for bit in 0..32 {
+        let variants: [Hit; 5] = [
+            Hit {
+                t: flip(hit.t, bit),
+                ..hit
+            },
+            Hit {
+                normal: Vec3::new(flip(hit.normal.x, bit), hit.normal.y, hit.normal.z),
+                ..hit
+            },
+            Hit {
+                normal: Vec3::new(hit.normal.x, flip(hit.normal.y, bit), hit.normal.z),
+                ..hit
+            },
+            Hit {
+                normal: Vec3::new(hit.normal.x, hit.normal.y, flip(hit.normal.z, bit)),
+                ..hit
+            },
+            Hit {
+                error: flip(hit.error, bit),
+                ..hit
+            },
+        ];
+        for changed in variants {
+            let answers = [Answer::Closest(None), Answer::Closest(Some(changed))];
+            assert_ne!(digest_of(&answers), reference, "bit {bit}: {changed:?}");
+        }
+    }
+    // The entering flag, and +0 against −0.
+    let other_side = Hit {
+        entering: !hit.entering,
+        ..hit
+    };
+    assert_ne!(
+        digest_of(&[Answer::Closest(None), Answer::Closest(Some(other_side))]),
+        reference
+    );
+    let zero = |t| Answer::Closest(Some(Hit { t, ..hit }));
+    assert_ne!(digest_of(&[zero(0.0)]), digest_of(&[zero(-0.0)]));
+
+    // Hit against miss, answer kinds against each other, and order.
+    let tags = [
+        Answer::Closest(None),
+        Answer::Any(false),
+        Answer::Any(true),
+        Answer::Spans(Ok(Spans::new())),
+        Answer::Spans(Err(rayhit::Full)),
+    ];
+    for (i, a) in tags.iter().enumerate() {
+        for b in &tags[i + 1..] {
+            assert_ne!(
+                digest_of(std::slice::from_ref(a)),
+                digest_of(std::slice::from_ref(b))
+            );
+        }
+    }
+    assert_ne!(
+        digest_of(&[Answer::Closest(Some(hit)), Answer::Closest(None)]),
+        reference
+    );
+}
+
+#[test]
+fn no_query_is_a_generator_fallback() {
+    for q in sphere::FAMILY.queries() {
+        let unit = q.sphere.centre() == Vec3::ZERO && q.sphere.radius() == 1.0;
+        assert!(!unit, "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+    for q in plane::FAMILY.queries() {
+        let ground = q.plane.normal() == Vec3::Y && q.plane.offset() == 0.0;
+        assert!(!ground, "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+}
+
+/// A Vec3 in f64, for the checks below (the corpus's glam has no DVec3
+/// conversions without its `std` feature).
+#[derive(Clone, Copy)]
+struct D3([f64; 3]);
+
+fn d3(v: Vec3) -> D3 {
+    D3([v.x, v.y, v.z].map(f64::from))
+}
+
+impl D3 {
+    fn sub(self, o: D3) -> D3 {
+        D3([0, 1, 2].map(|i| self.0[i] - o.0[i]))
+    }
+    fn dot(self, o: D3) -> f64 {
+        (0..3).map(|i| self.0[i] * o.0[i]).sum()
+    }
+    fn length(self) -> f64 {
+        self.dot(self).sqrt()
+    }
+    fn cross(self, o: D3) -> D3 {
+        let (a, b) = (self.0, o.0);
+        D3([
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ])
+    }
+    fn max_abs(self) -> f64 {
+        self.0.iter().fold(0.0, |m, x| x.abs().max(m))
+    }
+}
+
+/// D/r: the distance from the ray's origin to the centre over the radius.
+fn ratio(q: &SphereQuery) -> f64 {
+    d3(q.ray.origin()).sub(d3(q.sphere.centre())).length() / f64::from(q.sphere.radius())
+}
+
+#[test]
+fn sphere_queries_span_near_and_far_inside_and_grazing() {
+    let queries: Vec<SphereQuery> = sphere::FAMILY.queries().collect();
+    for kind in sphere::KINDS {
+        let n = queries.iter().filter(|q| q.kind == kind).count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    let outside: Vec<f64> = queries.iter().map(ratio).filter(|&r| r > 1.0).collect();
+    // Every decade of D/r from 1 to 10⁶.
+    for decade in 0..6 {
+        let (lo, hi) = (10f64.powi(decade), 10f64.powi(decade + 1));
+        let n = outside.iter().filter(|&&r| (lo..hi).contains(&r)).count();
+        assert!(n >= 20, "D/r in [{lo:e}, {hi:e}): {n}");
+    }
+    assert!(outside.iter().any(|&r| r >= 1e6));
+    let inside = queries.iter().filter(|q| ratio(q) < 0.99).count();
+    assert!(inside >= 100, "{inside} rays start inside");
+    // Grazing: the line passes within 2⁻⁷ r of the silhouette, on both sides.
+    let (mut graze_in, mut graze_out) = (0, 0);
+    for q in queries.iter().filter(|q| q.kind == "grazing") {
+        let f = d3(q.ray.origin()).sub(d3(q.sphere.centre()));
+        let d = d3(q.ray.direction());
+        let miss = f.cross(d).length() / d.length() / f64::from(q.sphere.radius());
+        // The f32 direction itself is only good to about 2⁻²³ of D, which
+        // at D/r = 2²¹ is a quarter of r: far away, grazing is a matter of
+        // the ray's rounding (which is why these rays are there).
+        let slack = 1.0 / 64.0 + 2f64.powi(-22) * f.length() / f64::from(q.sphere.radius());
+        assert!((miss - 1.0).abs() < slack, "{miss}: {q:?}");
+        if miss < 1.0 {
+            graze_in += 1;
+        } else {
+            graze_out += 1;
+        }
+    }
+    assert!(graze_in >= 30 && graze_out >= 30, "{graze_in} {graze_out}");
+    // Ranges other than t > 0, including the whole line.
+    assert!(
+        queries
+            .iter()
+            .filter(|q| q.range != Interval::POSITIVE)
+            .count()
+            >= 100
+    );
+    assert!(queries.iter().any(|q| q.range == Interval::ALL));
+}
+
+#[test]
+fn plane_queries_include_parallel_grazing_one_sided_and_on_plane() {
+    let queries: Vec<PlaneQuery> = plane::FAMILY.queries().collect();
+    for kind in plane::KINDS {
+        let n = queries.iter().filter(|q| q.kind == kind).count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    // Exactly parallel: N·d = 0 in exact arithmetic (one non-zero component
+    // of N, the direction's zero there), so no variant may report a hit.
+    let parallel: Vec<&PlaneQuery> = queries.iter().filter(|q| q.kind == "parallel").collect();
+    for q in &parallel {
+        let exact = d3(q.plane.normal()).dot(d3(q.ray.direction()));
+        assert_eq!(exact, 0.0, "{q:?}");
+        assert!(q.plane.closest_hit(&q.ray, q.range).is_none(), "{q:?}");
+    }
+    // Their spans: the whole line from below or on the plane, else nothing.
+    let spans = plane::FAMILY.variant("spans").unwrap();
+    let whole = parallel.iter().filter(|q| (spans.run)(q).is_hit()).count();
+    assert!(
+        whole >= 20 && parallel.len() - whole >= 20,
+        "{whole} of {}",
+        parallel.len()
+    );
+    assert!(queries.iter().filter(|q| q.plane.is_one_sided()).count() >= 100);
+    // Origins on the plane, to within a few ULP of their coordinates.
+    let on = queries
+        .iter()
+        .filter(|q| {
+            let o = d3(q.ray.origin());
+            let height = d3(q.plane.normal()).dot(o) + f64::from(q.plane.offset());
+            height.abs() <= 1e-5 * (1.0 + o.max_abs())
+        })
+        .count();
+    assert!(on >= 100, "{on} origins on the plane");
+    // Near and far: the origin's distance from the plane over 2⁻¹⁰ … 2³⁰.
+    let heights: Vec<f64> = queries
+        .iter()
+        .map(|q| {
+            let o = d3(q.ray.origin());
+            (d3(q.plane.normal()).dot(o) + f64::from(q.plane.offset())).abs()
+        })
+        .collect();
+    assert!(heights.iter().any(|&h| (1e-3..1e-1).contains(&h)));
+    assert!(heights.iter().any(|&h| h > 1e8));
+}
+
+#[test]
+fn the_default_queries_agree_with_each_other() {
+    // any_hit says hit exactly when the robust closest hit exists, and the
+    // spans' first crossing in range is that hit: the contract of Surface and
+    // Solid, checked over the corpus.
+    struct Agree;
+    impl Visitor for Agree {
+        fn family<Q>(&mut self, family: &Family<Q>) {
+            let [robust, any, spans] =
+                ["robust", "any_hit", "spans"].map(|n| family.variant(n).unwrap());
+            for (i, q) in family.queries().enumerate() {
+                let closest = match (robust.run)(&q) {
+                    Answer::Closest(hit) => hit,
+                    other => panic!("robust answered {other:?}"),
+                };
+                assert_eq!(
+                    (any.run)(&q).is_hit(),
+                    closest.is_some(),
+                    "{} {i}",
+                    family.name
+                );
+                if let Answer::Spans(Ok(list)) = (spans.run)(&q) {
+                    if let Some(hit) = closest {
+                        assert!(list.contains(hit.t), "{} {i}", family.name);
+                    }
+                } else {
+                    panic!("{} {i}: spans did not fit", family.name);
+                }
+            }
+        }
+    }
+    visit(&mut Agree);
+}
