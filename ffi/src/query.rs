@@ -10,8 +10,8 @@
 use core::ffi::c_char;
 
 use crate::record::{
-    rh_hit, rh_plane, rh_ray, rh_shape, rh_sphere, validate_range, RH_MAX_SHAPES, RH_SHAPE_PLANE,
-    RH_SHAPE_SPHERE,
+    rh_hit, rh_plane, rh_ray, rh_shape, rh_sphere, validate_range, Shape, RH_MAX_SHAPES,
+    RH_SHAPE_PLANE, RH_SHAPE_SPHERE,
 };
 use crate::status::rh_status::{self, *};
 use rayhit::{Interval, Ray};
@@ -137,6 +137,43 @@ unsafe fn any_over(shapes: &[rh_shape], ray: &Ray, range: Interval) -> Result<bo
         found = found || shape.any_hit(ray, range);
     }
     Ok(found)
+}
+
+/// The body of every single-shape call (`rh_sphere_intersect`, ...): the
+/// pointers in parameter order, the range, the ray, then the record's own
+/// checks (`validate`); the answer is `rh_intersect`'s on a one-element
+/// array.
+///
+/// # Safety
+///
+/// Pointers that pass [`check_pointer`] are valid: `record` and `ray` for
+/// reading, `out_hit` for writing and not overlapping them.
+unsafe fn intersect_one<R: Input>(
+    record: *const R,
+    ray: *const rh_ray,
+    t_min: f32,
+    t_max: f32,
+    out_hit: *mut rh_hit,
+    validate: impl FnOnce(&R) -> Result<Shape, rh_status>,
+) -> rh_status {
+    let outcome = (|| {
+        check_pointer(record)?;
+        check_pointer(ray)?;
+        check_pointer(out_hit)?;
+        // SAFETY: each pointer checked above, and valid by this function's
+        // contract.
+        let (range, ray, record) = unsafe {
+            let (range, ray) = range_and_ray(ray, t_min, t_max)?;
+            (range, ray, read(record))
+        };
+        let shape = validate(&record)?;
+        Ok(shape
+            .closest_hit(&ray, range)
+            .map(|hit| rh_hit::new(hit, &ray, 0)))
+    })();
+    // SAFETY: `out_hit` is written only after passing `check_pointer`, and
+    // is valid by this function's contract.
+    unsafe { respond(outcome, out_hit) }
 }
 
 /// The status of a query's outcome, writing a hit to `out_hit`.
@@ -276,23 +313,8 @@ pub unsafe extern "C" fn rh_sphere_intersect(
     t_max: f32,
     out_hit: *mut rh_hit,
 ) -> rh_status {
-    let outcome = (|| {
-        check_pointer(sphere)?;
-        check_pointer(ray)?;
-        check_pointer(out_hit)?;
-        // SAFETY: each pointer checked above, and valid by this function's
-        // contract.
-        let (range, ray, sphere) = unsafe {
-            let (range, ray) = range_and_ray(ray, t_min, t_max)?;
-            (range, ray, read(sphere))
-        };
-        let sphere = sphere.validate(0)?;
-        Ok(sphere
-            .closest_hit(&ray, range)
-            .map(|hit| rh_hit::new(hit, &ray, 0)))
-    })();
-    // SAFETY: as in `rh_intersect`.
-    unsafe { respond(outcome, out_hit) }
+    // SAFETY: forwarded from this function's contract.
+    unsafe { intersect_one(sphere, ray, t_min, t_max, out_hit, |s| s.validate(0)) }
 }
 
 /// The closest hit of `ray` on one plane within (`t_min`, `t_max`);
@@ -318,23 +340,8 @@ pub unsafe extern "C" fn rh_plane_intersect(
     t_max: f32,
     out_hit: *mut rh_hit,
 ) -> rh_status {
-    let outcome = (|| {
-        check_pointer(plane)?;
-        check_pointer(ray)?;
-        check_pointer(out_hit)?;
-        // SAFETY: each pointer checked above, and valid by this function's
-        // contract.
-        let (range, ray, plane) = unsafe {
-            let (range, ray) = range_and_ray(ray, t_min, t_max)?;
-            (range, ray, read(plane))
-        };
-        let plane = plane.validate(flags)?;
-        Ok(plane
-            .closest_hit(&ray, range)
-            .map(|hit| rh_hit::new(hit, &ray, 0)))
-    })();
-    // SAFETY: as in `rh_intersect`.
-    unsafe { respond(outcome, out_hit) }
+    // SAFETY: forwarded from this function's contract.
+    unsafe { intersect_one(plane, ray, t_min, t_max, out_hit, |p| p.validate(flags)) }
 }
 
 /// Validates one shape record as every query does: `RH_OK` if it is valid,
