@@ -16,8 +16,8 @@
 //! Normals are given unnormalised (scaled by 2⁻⁸ … 2⁸), as raw
 //! coefficients (a, b, c, d) with d = −N·P for a point P of the plane.
 
+use crate::rng::ray_or_axis;
 use crate::rng::Rng;
-use crate::sphere::ray_or_axis;
 use crate::{Answer, Family, Variant, SPAN_CAPACITY};
 use rayhit::glam::Vec3;
 use rayhit::math::Fast;

@@ -2,6 +2,10 @@
 //! the few f32 draws the generators need, each exact or correctly rounded so
 //! that every target draws the same values.
 
+// Each family uses some of these draws; with a family's feature off, its
+// draws go unused.
+#![cfg_attr(not(all(feature = "sphere", feature = "plane")), allow(dead_code))]
+
 use rayhit::glam::Vec3;
 use rayhit::math::{self, Libm};
 
@@ -98,4 +102,12 @@ impl Rng {
         let v = axis.cross(self.direction());
         math::unit_vector::<Libm>(v).unwrap_or_else(|| axis.any_orthonormal_vector())
     }
+}
+
+/// `Ray::new`, or a ray along +z if the direction rounded to zero.
+pub(crate) fn ray_or_axis(origin: Vec3, direction: Vec3) -> rayhit::Ray {
+    rayhit::Ray::new(origin, direction)
+        .or_else(|_| rayhit::Ray::new(origin, Vec3::Z))
+        .or_else(|_| rayhit::Ray::new(Vec3::ZERO, Vec3::Z))
+        .unwrap_or_else(|_| unreachable!("the z axis is a valid ray"))
 }

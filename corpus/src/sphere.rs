@@ -18,7 +18,7 @@
 //! would write them; grazing ones are built as unit vectors directly, since
 //! that subtraction would round away the tangency.
 
-use crate::rng::{pow2, Rng};
+use crate::rng::{pow2, ray_or_axis, Rng};
 use crate::{Answer, Family, Variant, SPAN_CAPACITY};
 use rayhit::glam::Vec3;
 use rayhit::math::{self, Backend, Fast, Libm};
@@ -247,12 +247,4 @@ fn sphere_or_unit(centre: Vec3, r: f32) -> Sphere {
     Sphere::new(centre, r)
         .or_else(|_| Sphere::new(Vec3::ZERO, 1.0))
         .unwrap_or_else(|_| unreachable!("the unit sphere is valid"))
-}
-
-/// `Ray::new`, or a ray along +z if the direction rounded to zero.
-pub(crate) fn ray_or_axis(origin: Vec3, direction: Vec3) -> Ray {
-    Ray::new(origin, direction)
-        .or_else(|_| Ray::new(origin, Vec3::Z))
-        .or_else(|_| Ray::new(Vec3::ZERO, Vec3::Z))
-        .unwrap_or_else(|_| unreachable!("the z axis is a valid ray"))
 }
