@@ -26,6 +26,17 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
 
+// Each shape's rows live in `benches/tradeoff/<shape>.rs` (the crate root is
+// benches/, hence the path).
+#[path = "tradeoff/boxes.rs"]
+mod boxes;
+#[path = "tradeoff/kdop.rs"]
+mod kdop;
+#[path = "tradeoff/slab.rs"]
+mod slab;
+#[path = "tradeoff/triangle.rs"]
+mod triangle;
+
 /// Timed passes per variant; the median is reported.
 const PASSES: usize = 7;
 
@@ -319,6 +330,11 @@ fn main() {
             Counted::WellConditioned,
         ));
     }
+
+    rows.extend(boxes::rows(n));
+    rows.extend(slab::rows(n));
+    rows.extend(kdop::rows(n));
+    rows.extend(triangle::rows(n));
 
     let dir = output_dir();
     std::fs::create_dir_all(&dir).expect("create target/tradeoff");

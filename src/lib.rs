@@ -42,6 +42,10 @@
 //! |---|---|---|
 //! | `sphere` | yes | [`Sphere`] |
 //! | `plane` | yes | [`Plane`] (and its half-space) |
+//! | `triangle` | yes | [`Triangle`] (watertight `robust`, `moller_trumbore`, barycentrics) and [`TriangleMesh`] |
+//! | `box` | yes | [`Aabb`], the axis-aligned box by slabs |
+//! | `kdop` | yes | [`Kdop`] over shared [`KdopAxes`]: a conservative bounding volume of k slabs, with per-ray values shared by all k-DOPs ([`KdopRay`]) |
+//! | `slab` | yes | [`Slab`], the solid between two parallel planes (enables `plane`) |
 //! | `micromath` | no | the approximate backend `math::Fast`, for explicit use |
 //! | `fast-math` | no | makes `math::Fast` the default backend |
 //! | `hw-sqrt` | no | `vsqrt.f32` for square roots on hard-float Cortex-M (same bits as libm) |
@@ -77,7 +81,17 @@ pub use glam;
 pub use hit::{normal_tolerance, Full, Hit, Span, Spans};
 pub use ray::{Interval, Ray, RayError, MAX_COORD};
 pub use shape::{Bounds, Solid, Surface};
+#[cfg(feature = "box")]
+pub use shapes::boxes::{Aabb, AabbError};
+#[cfg(feature = "kdop")]
+pub use shapes::kdop::{Kdop, KdopAxes, KdopError, KdopRay};
 #[cfg(feature = "plane")]
 pub use shapes::plane::{Plane, PlaneError};
+#[cfg(feature = "slab")]
+pub use shapes::slab::{Slab, SlabError};
 #[cfg(feature = "sphere")]
 pub use shapes::sphere::{Sphere, SphereError};
+#[cfg(feature = "triangle")]
+pub use shapes::triangle::{
+    MeshError, MeshHit, Triangle, TriangleError, TriangleHit, TriangleMesh,
+};

@@ -67,6 +67,8 @@
 //!   and what queries return;
 //! - [`sphere`], [`plane`]: the reference intersectors, spans, distance to
 //!   the surface and containment;
+//! - [`triangle`]: the reference triangle (Plücker signs and the plane
+//!   level in double-double), its test cases and its conditioning test;
 //! - [`ulp`]: f32 spacing, ULP error and exact f32 stepping;
 //! - [`conditioning`]: whether a ray's answer is fragile under ±2-ULP input
 //!   perturbation;
@@ -83,14 +85,18 @@ mod dd;
 #[cfg(test)]
 mod accuracy;
 
+pub mod boxes;
 pub mod conditioning;
 pub mod hit;
+pub mod kdop;
 pub mod measure;
 pub mod plane;
 pub mod ray;
 pub mod rays;
+pub mod slab;
 pub mod sphere;
 pub mod stats;
+pub mod triangle;
 pub mod ulp;
 
 pub use hit::{RefHit, RefSpan};

@@ -10,8 +10,9 @@ use crate::{plane, sphere};
 /// A query case: f32 inputs that the conditioning test can perturb, and the
 /// reference answer for them.
 pub trait Case: Sized + Sync {
-    /// The inputs, in the order [`Case::from_inputs`] reads them.
-    fn inputs(&self) -> [f32; 10];
+    /// The inputs, in the order [`Case::from_inputs`] reads them (as many
+    /// as the case has: ten for a sphere or a plane, fifteen for a triangle).
+    fn inputs(&self) -> Vec<f32>;
     /// The case with these inputs.
     fn from_inputs(inputs: &[f32]) -> Self;
     /// The reference closest hit in the open interval (`t_min`, `t_max`).
@@ -19,8 +20,8 @@ pub trait Case: Sized + Sync {
 }
 
 impl Case for SphereCase {
-    fn inputs(&self) -> [f32; 10] {
-        SphereCase::inputs(self)
+    fn inputs(&self) -> Vec<f32> {
+        SphereCase::inputs(self).to_vec()
     }
     fn from_inputs(inputs: &[f32]) -> Self {
         SphereCase::from_inputs(inputs)
@@ -38,8 +39,8 @@ impl Case for SphereCase {
 }
 
 impl Case for PlaneCase {
-    fn inputs(&self) -> [f32; 10] {
-        PlaneCase::inputs(self)
+    fn inputs(&self) -> Vec<f32> {
+        PlaneCase::inputs(self).to_vec()
     }
     fn from_inputs(inputs: &[f32]) -> Self {
         PlaneCase::from_inputs(inputs)
@@ -68,17 +69,36 @@ pub fn reference_t<C: Case>(inputs: &[f32]) -> Option<f64> {
         .map(|h| h.t)
 }
 
+/// The trials per ray of a triangle's conditioning test: a ray within a few
+/// ULPs of a vertex, outside the triangle, flips only when a perturbation
+/// lands in the wedge of the triangle's corner (θ/2π of them, 1/12 for a 30°
+/// corner); 32 trials miss that 6 % of the time, 128 one time in 70,000.
+pub const TRIANGLE_PERTURBATIONS: usize = 128;
+
 /// The [`Truth`] of one case, its perturbations seeded by `seed`.
 pub fn truth<C: Case>(case: &C, seed: u64) -> Truth {
+    truth_with(case, seed, PERTURBATIONS)
+}
+
+/// [`truth`] with `perturbations` (at least [`PERTURBATIONS`]) trials.
+pub fn truth_with<C: Case>(case: &C, seed: u64, perturbations: usize) -> Truth {
     Truth {
         hit: case.reference(0.0, f64::INFINITY),
-        ill_conditioned: is_ill_conditioned(&case.inputs(), PERTURBATIONS, seed, reference_t::<C>),
+        ill_conditioned: is_ill_conditioned(&case.inputs(), perturbations, seed, reference_t::<C>),
     }
 }
 
 /// The [`Truth`] of every case (case `i` seeded by `seed + i`), computed on
 /// all available cores: each needs 33 reference queries.
 pub fn truths<C: Case>(cases: &[C], seed: u64) -> Vec<Truth> {
+    truths_with(cases, seed, PERTURBATIONS)
+}
+
+/// [`truths`] with `perturbations` trials per ray. DESIGN.md asks for at
+/// least 32; a triangle uses [`TRIANGLE_PERTURBATIONS`], because a ray
+/// through the neighbourhood of a vertex is fragile only towards the
+/// triangle's wedge there, which 32 random trials miss too often.
+pub fn truths_with<C: Case>(cases: &[C], seed: u64, perturbations: usize) -> Vec<Truth> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let chunk = cases.len().div_ceil(threads).max(1);
     std::thread::scope(|scope| {
@@ -90,7 +110,9 @@ pub fn truths<C: Case>(cases: &[C], seed: u64) -> Vec<Truth> {
                     let first = (k * chunk) as u64;
                     part.iter()
                         .enumerate()
-                        .map(|(i, c)| truth(c, seed.wrapping_add(first + i as u64)))
+                        .map(|(i, c)| {
+                            truth_with(c, seed.wrapping_add(first + i as u64), perturbations)
+                        })
                         .collect::<Vec<_>>()
                 })
             })
