@@ -1,7 +1,8 @@
 //! The showcase: one scene rendered twice, side by side, with the same camera.
-//! On the left every sphere uses the robust intersector ([`Sphere`]'s
-//! `closest_hit`), on the right the textbook quadratic formula
-//! (`closest_hit_naive`), for primary and shadow rays alike.
+//! On the left every surface uses its robust intersector (`closest_hit`), on
+//! the right the textbook form: the quadratic formula for spheres
+//! (`closest_hit_naive`), Möller–Trumbore for triangles, the notes' slab test
+//! for boxes; for primary and shadow rays alike.
 //!
 //! ```text
 //! cargo run --release --example showcase [output.png]
@@ -18,10 +19,11 @@
 //!   each panel has a telescope inset aimed at it. There the naive
 //!   discriminant b² − 4c is rounding noise: the moon dissolves into speckle.
 //!
-//! Near the camera stand three balls and a one-sided wall (a [`Plane`]).
+//! Near the camera stand three balls, a crate (an [`Aabb`]), a pyramid of four
+//! [`Triangle`]s sharing edges, and a one-sided wall (a [`Plane`]).
 
 use rayhit::glam::{vec3, Vec3};
-use rayhit::{Hit, Interval, Plane, Ray, Sphere, Surface};
+use rayhit::{Aabb, Hit, Interval, Plane, Ray, Sphere, Surface, Triangle};
 use std::error::Error;
 use std::time::Instant;
 
@@ -41,11 +43,13 @@ const GOLD: Color = Vec3::new(0.9, 0.75, 0.3);
 const BLUE: Color = Vec3::new(0.3, 0.45, 0.9);
 const GREY: Color = Vec3::splat(0.7);
 const MOON: Color = Vec3::new(0.9, 0.88, 0.8);
+const WOOD: Color = Vec3::new(0.6, 0.4, 0.22);
+const STONE: Color = Vec3::new(0.8, 0.78, 0.72);
 /// Shadow rays look for an occluder anywhere towards the sun, which is at
 /// infinity; a point light would end the interval at its distance.
 const TOWARDS_SUN: Interval = Interval::new(0.0, f32::INFINITY);
 
-/// Which sphere intersector a panel uses.
+/// Which intersectors a panel uses.
 #[derive(Clone, Copy)]
 enum Variant {
     Robust,
@@ -66,15 +70,23 @@ impl Variant {
 enum Object {
     Sphere(Sphere),
     Plane(Plane),
+    Triangle(Triangle),
+    Box(Aabb),
 }
 
 impl Object {
-    /// The closest hit in `range`, with the sphere intersector `variant` names.
+    /// The closest hit in `range`, with the intersector `variant` names.
     fn closest_hit(&self, ray: &Ray, range: Interval, variant: Variant) -> Option<Hit> {
         match (self, variant) {
             (Object::Sphere(s), Variant::Robust) => s.closest_hit(ray, range),
             (Object::Sphere(s), Variant::Naive) => s.closest_hit_naive(ray, range),
             (Object::Plane(p), _) => p.closest_hit(ray, range),
+            (Object::Triangle(t), Variant::Robust) => t.closest_hit(ray, range),
+            (Object::Triangle(t), Variant::Naive) => {
+                t.closest_hit_moller_trumbore(ray, range).map(|h| h.hit)
+            }
+            (Object::Box(b), Variant::Robust) => b.closest_hit(ray, range),
+            (Object::Box(b), Variant::Naive) => b.closest_hit_naive(ray, range),
         }
     }
 
@@ -82,8 +94,10 @@ impl Object {
     fn any_hit(&self, ray: &Ray, range: Interval, variant: Variant) -> bool {
         match (self, variant) {
             (Object::Sphere(s), Variant::Robust) => s.any_hit(ray, range),
-            (Object::Sphere(s), Variant::Naive) => s.closest_hit_naive(ray, range).is_some(),
             (Object::Plane(p), _) => p.any_hit(ray, range),
+            (Object::Triangle(t), Variant::Robust) => t.any_hit(ray, range),
+            (Object::Box(b), Variant::Robust) => b.any_hit(ray, range),
+            (_, Variant::Naive) => self.closest_hit(ray, range, variant).is_some(),
         }
     }
 }
@@ -99,6 +113,20 @@ impl From<Plane> for Object {
     /// Lets [`Scene::add`] take a plane as it is.
     fn from(plane: Plane) -> Object {
         Object::Plane(plane)
+    }
+}
+
+impl From<Triangle> for Object {
+    /// Lets [`Scene::add`] take a triangle as it is.
+    fn from(triangle: Triangle) -> Object {
+        Object::Triangle(triangle)
+    }
+}
+
+impl From<Aabb> for Object {
+    /// Lets [`Scene::add`] take a box as it is.
+    fn from(aabb: Aabb) -> Object {
+        Object::Box(aabb)
     }
 }
 
@@ -317,6 +345,18 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
     scene.add(Sphere::new(vec3(1.2, 1.0, 7.5), 1.0)?, GOLD);
     scene.add(Sphere::new(vec3(0.3, 0.5, 4.0), 0.5)?, BLUE);
     scene.add(Plane::new(1.0, 0.0, 0.0, 5.0)?.one_sided(), GREY); // x = −5, facing +x
+    scene.add(Aabb::new(vec3(-2.1, 0.0, 3.0), vec3(-1.4, 0.6, 3.7))?, WOOD);
+    // A pyramid on the ground: four faces, each edge shared by two of them.
+    let apex = vec3(2.4, 1.4, 5.6);
+    let base = [
+        vec3(1.8, 0.0, 5.0),
+        vec3(3.0, 0.0, 5.0),
+        vec3(3.0, 0.0, 6.2),
+        vec3(1.8, 0.0, 6.2),
+    ];
+    for k in 0..4 {
+        scene.add(Triangle::new(base[k], base[(k + 1) % 4], apex)?, STONE);
+    }
     scene.add(moon, MOON);
     Ok((scene, moon))
 }

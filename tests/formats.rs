@@ -5,8 +5,9 @@
 
 use rayhit::math::{Fast, Libm};
 use rayhit::{
-    Bounds, Budget, Exhausted, Full, Hit, Interval, Plane, PlaneError, Ray, RayError, Span, Spans,
-    Sphere, SphereError,
+    Aabb, AabbError, Bounds, Budget, Exhausted, Full, Hit, Interval, Kdop, KdopAxes, KdopError,
+    KdopRay, MeshError, MeshHit, Plane, PlaneError, Ray, RayError, Slab, SlabError, Span, Spans,
+    Sphere, SphereError, Triangle, TriangleError, TriangleHit, TriangleMesh,
 };
 
 fn implements_format<T: defmt::Format + ?Sized>() {}
@@ -29,4 +30,18 @@ fn every_public_type_is_format() {
     implements_format::<SphereError>();
     implements_format::<Plane>();
     implements_format::<PlaneError>();
+    implements_format::<Triangle>();
+    implements_format::<TriangleError>();
+    implements_format::<TriangleHit>();
+    implements_format::<TriangleMesh<'static>>();
+    implements_format::<MeshError>();
+    implements_format::<MeshHit>();
+    implements_format::<Aabb>();
+    implements_format::<AabbError>();
+    implements_format::<Slab>();
+    implements_format::<SlabError>();
+    implements_format::<Kdop<7>>();
+    implements_format::<KdopAxes<7>>();
+    implements_format::<KdopRay<7>>();
+    implements_format::<KdopError>();
 }

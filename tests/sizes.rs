@@ -22,6 +22,20 @@ fn sizes() -> Vec<(&'static str, usize)> {
         ("RayError", size_of::<RayError>()),
         ("SphereError", size_of::<SphereError>()),
         ("PlaneError", size_of::<PlaneError>()),
+        ("Triangle", size_of::<Triangle>()),
+        ("TriangleHit", size_of::<TriangleHit>()),
+        ("TriangleMesh", size_of::<TriangleMesh<'static>>()),
+        ("MeshHit", size_of::<MeshHit>()),
+        ("Aabb", size_of::<Aabb>()),
+        ("Slab", size_of::<Slab>()),
+        ("Kdop<7>", size_of::<Kdop<7>>()),
+        ("KdopAxes<7>", size_of::<KdopAxes<7>>()),
+        ("KdopRay<7>", size_of::<KdopRay<7>>()),
+        ("TriangleError", size_of::<TriangleError>()),
+        ("MeshError", size_of::<MeshError>()),
+        ("AabbError", size_of::<AabbError>()),
+        ("SlabError", size_of::<SlabError>()),
+        ("KdopError", size_of::<KdopError>()),
         ("Libm", size_of::<Libm>()),
         ("Fast", size_of::<Fast>()),
     ]
@@ -31,8 +45,14 @@ fn sizes() -> Vec<(&'static str, usize)> {
 fn readme_lists_every_size() {
     let readme =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    for (name, size) in sizes() {
-        let row = format!("| `{name}` | {size} |");
-        assert!(readme.contains(&row), "README.md lacks the row {row}");
-    }
+    let missing: Vec<String> = sizes()
+        .into_iter()
+        .map(|(name, size)| format!("| `{name}` | {size} |"))
+        .filter(|row| !readme.contains(row))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "README.md lacks the rows\n{}",
+        missing.join("\n")
+    );
 }

@@ -55,10 +55,16 @@ use rayhit::{Hit, Spans};
 
 mod rng;
 
+#[cfg(feature = "box")]
+pub mod boxes;
 #[cfg(feature = "plane")]
 pub mod plane;
+#[cfg(feature = "slab")]
+pub mod slab;
 #[cfg(feature = "sphere")]
 pub mod sphere;
+#[cfg(feature = "triangle")]
+pub mod triangle;
 
 /// The least number of queries each family holds.
 pub const MIN_QUERIES: u32 = 1000;
@@ -82,6 +88,9 @@ pub enum Answer {
     Any(bool),
     /// `spans`: the list, or [`rayhit::Full`] if it did not fit.
     Spans(Result<Spans<SPAN_CAPACITY>, rayhit::Full>),
+    /// A closest hit with the barycentric weights of its point's vertices
+    /// (triangles), so the digest covers those bits too.
+    Barycentric(Option<(Hit, [f32; 3])>),
 }
 
 impl Answer {
@@ -93,6 +102,7 @@ impl Answer {
             Answer::Any(any) => *any,
             Answer::Spans(Ok(spans)) => !spans.is_empty(),
             Answer::Spans(Err(_)) => true,
+            Answer::Barycentric(hit) => hit.is_some(),
         }
     }
 }
@@ -143,6 +153,14 @@ impl Digest {
                 for span in spans.iter() {
                     self.hit(&span.enter);
                     self.hit(&span.exit);
+                }
+            }
+            Answer::Barycentric(None) => self.word(0x30),
+            Answer::Barycentric(Some((hit, weights))) => {
+                self.word(0x31);
+                self.hit(hit);
+                for w in weights {
+                    self.word(w.to_bits());
                 }
             }
         }
@@ -238,6 +256,12 @@ pub fn visit(visitor: &mut impl Visitor) {
     visitor.family(&sphere::FAMILY);
     #[cfg(feature = "plane")]
     visitor.family(&plane::FAMILY);
+    #[cfg(feature = "triangle")]
+    visitor.family(&triangle::FAMILY);
+    #[cfg(feature = "box")]
+    visitor.family(&boxes::FAMILY);
+    #[cfg(feature = "slab")]
+    visitor.family(&slab::FAMILY);
 }
 
 /// Calls `f(family, variant, summary)` for every variant of every enabled

@@ -4,7 +4,16 @@
 
 // Each family uses some of these draws; with a family's feature off, its
 // draws go unused.
-#![cfg_attr(not(all(feature = "sphere", feature = "plane")), allow(dead_code))]
+#![cfg_attr(
+    not(all(
+        feature = "sphere",
+        feature = "plane",
+        feature = "triangle",
+        feature = "box",
+        feature = "slab"
+    )),
+    allow(dead_code)
+)]
 
 use rayhit::glam::Vec3;
 use rayhit::math::{self, Libm};

@@ -6,8 +6,10 @@
 
 use rayhit::glam::Vec3;
 use rayhit::{Hit, Interval, Spans, Surface};
+use rayhit_corpus::boxes;
 use rayhit_corpus::plane::{self, PlaneQuery};
 use rayhit_corpus::sphere::{self, SphereQuery};
+use rayhit_corpus::triangle;
 use rayhit_corpus::{digests, visit, Answer, Digest, Family, Summary, Visitor, MIN_QUERIES};
 
 /// Every (family, variant) summary.
@@ -38,7 +40,7 @@ fn every_family_has_enough_queries_and_unique_variant_names() {
                 "{}: duplicate variant",
                 family.name
             );
-            for required in ["robust", "naive", "fast_math", "any_hit", "spans"] {
+            for required in ["robust", "any_hit"] {
                 assert!(
                     family.variant(required).is_some(),
                     "{}: no {required}",
@@ -50,7 +52,7 @@ fn every_family_has_enough_queries_and_unique_variant_names() {
     }
     let mut check = Check(Vec::new());
     visit(&mut check);
-    assert_eq!(check.0, ["sphere", "plane"]);
+    assert_eq!(check.0, ["sphere", "plane", "triangle", "box", "slab"]);
 }
 
 #[test]
@@ -72,6 +74,8 @@ fn the_corpus_and_its_digests_are_reproducible() {
     for i in [0, 1, 7, 500, 1023] {
         assert_eq!(sphere::query(i), sphere::query(i));
         assert_eq!(plane::query(i), plane::query(i));
+        assert_eq!(triangle::query(i), triangle::query(i));
+        assert_eq!(boxes::query(i), boxes::query(i));
     }
     // Different variants answer differently somewhere (the digest is not
     // blind to the answers), and the two textbook sphere forms, which are
@@ -179,6 +183,27 @@ fn no_query_is_a_generator_fallback() {
     for q in plane::FAMILY.queries() {
         let ground = q.plane.normal() == Vec3::Y && q.plane.offset() == 0.0;
         assert!(!ground, "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+    for q in triangle::FAMILY.queries() {
+        assert_ne!(
+            q.triangle.vertices(),
+            [Vec3::ZERO, Vec3::X, Vec3::Y],
+            "{q:?}"
+        );
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+    for q in rayhit_corpus::slab::FAMILY.queries() {
+        let unit = q.slab.normal() == Vec3::Y && q.slab.upper().offset() == -1.0;
+        assert!(!unit, "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+    for q in boxes::FAMILY.queries() {
+        assert_ne!(
+            (q.aabb.min(), q.aabb.max()),
+            (Vec3::splat(-1.0), Vec3::ONE),
+            "{q:?}"
+        );
         assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
     }
 }
@@ -320,11 +345,13 @@ fn the_default_queries_agree_with_each_other() {
     struct Agree;
     impl Visitor for Agree {
         fn family<Q>(&mut self, family: &Family<Q>) {
-            let [robust, any, spans] =
-                ["robust", "any_hit", "spans"].map(|n| family.variant(n).unwrap());
+            let [robust, any] = ["robust", "any_hit"].map(|n| family.variant(n).unwrap());
+            // Triangles are surfaces, not solids: no spans.
+            let spans = family.variant("spans");
             for (i, q) in family.queries().enumerate() {
                 let closest = match (robust.run)(&q) {
                     Answer::Closest(hit) => hit,
+                    Answer::Barycentric(hit) => hit.map(|(hit, _)| hit),
                     other => panic!("robust answered {other:?}"),
                 };
                 assert_eq!(
@@ -333,6 +360,7 @@ fn the_default_queries_agree_with_each_other() {
                     "{} {i}",
                     family.name
                 );
+                let Some(spans) = spans else { continue };
                 if let Answer::Spans(Ok(list)) = (spans.run)(&q) {
                     if let Some(hit) = closest {
                         assert!(list.contains(hit.t), "{} {i}", family.name);
@@ -344,4 +372,34 @@ fn the_default_queries_agree_with_each_other() {
         }
     }
     visit(&mut Agree);
+}
+
+#[test]
+fn triangle_and_box_queries_cover_every_kind_and_tie() {
+    for kind in triangle::KINDS {
+        let n = triangle::FAMILY
+            .queries()
+            .filter(|q| q.kind == kind)
+            .count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    for kind in boxes::KINDS {
+        let n = boxes::FAMILY.queries().filter(|q| q.kind == kind).count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    // Exactly parallel triangles: the direction's z is ±0 and the triangle
+    // lies in z = c, so no variant may report a hit.
+    for q in triangle::FAMILY.queries().filter(|q| q.kind == "parallel") {
+        assert_eq!(q.ray.direction().z, 0.0, "{q:?}");
+        let [a, b, c] = q.triangle.vertices();
+        assert!(a.z == b.z && b.z == c.z, "{q:?}");
+        for v in triangle::FAMILY.variants {
+            assert!(!(v.run)(&q).is_hit(), "{}: {q:?}", v.name);
+        }
+    }
+    // Rays starting inside a box hit its exit, whatever their direction.
+    let robust = boxes::FAMILY.variant("robust").unwrap();
+    for q in boxes::FAMILY.queries().filter(|q| q.kind == "inside") {
+        assert!((robust.run)(&q).is_hit(), "{q:?}");
+    }
 }

@@ -47,9 +47,20 @@
 #define RH_SHAPE_PLANE 2
 
 /**
+ * Tag of a triangle record: `rh_shape.data.triangle`.
+ */
+#define RH_SHAPE_TRIANGLE 3
+
+/**
+ * Tag of an axis-aligned box record: `rh_shape.data.box`.
+ */
+#define RH_SHAPE_BOX 4
+
+/**
  * Flag: cull back faces. A ray crossing the surface along its normal (from
- * the inside of the half-space, for a plane) does not hit it. Taken by
- * planes; any other family refuses it with `RH_ERR_BAD_FLAGS`.
+ * the inside of the half-space, for a plane; from behind the winding, for a
+ * triangle) does not hit it. Taken by planes and triangles; any other
+ * family refuses it with `RH_ERR_BAD_FLAGS`.
  */
 #define RH_FLAG_ONE_SIDED (1 << 0)
 
@@ -58,8 +69,9 @@
  *
  * The payload is sized for the largest fixed-size closed form planned (a
  * quadric's ten coefficients), with room to spare, so that families added
- * later fit in the same 56-byte record; families with variable-size data
- * (polygons, CSG programs) will carry a pointer and a count in it.
+ * later fit in the same 56-byte record (a triangle takes 9 words, a box
+ * 6); families with variable-size data (polygons, CSG programs) will carry
+ * a pointer and a count in it.
  */
 #define RH_SHAPE_PAYLOAD_WORDS 12
 
@@ -69,9 +81,9 @@
  *
  * The values are stable and grouped by what was refused: 2-15 the call's
  * own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
- * family of surfaces (48 spheres, 64 planes; later families take the next
- * blocks). Each value of a family's block is one of rayhit's typed
- * constructor errors for that family.
+ * family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes;
+ * later families take the next blocks). Each value of a family's block is
+ * one of rayhit's typed constructor errors for that family.
  *
  * A call checks its inputs in a documented order (see `rh_intersect`) and
  * returns the status of the first refusal, so equal inputs give equal
@@ -145,7 +157,7 @@ enum rh_status
   RH_ERR_NOT_COMPILED_IN = 33,
   /**
    * A flag bit is set that is undefined, or that the shape's family does
-   * not take (`RH_FLAG_ONE_SIDED` on a sphere).
+   * not take (`RH_FLAG_ONE_SIDED` on a sphere or a box).
    */
   RH_ERR_BAD_FLAGS = 34,
   /**
@@ -193,6 +205,49 @@ enum rh_status
    * f32 cannot carry the tilt it gives the plane.
    */
   RH_ERR_PLANE_NORMAL_SKEWED = 68,
+  /**
+   * A component of a vertex of the triangle is NaN or infinite (the
+   * vertices are checked in order v0, v1, v2, each for this and then
+   * `RH_ERR_TRIANGLE_VERTEX_TOO_FAR`).
+   */
+  RH_ERR_TRIANGLE_VERTEX_NOT_FINITE = 80,
+  /**
+   * A component of a vertex of the triangle exceeds `MAX_COORD` in
+   * magnitude.
+   */
+  RH_ERR_TRIANGLE_VERTEX_TOO_FAR = 81,
+  /**
+   * Two vertices of the triangle are equal.
+   */
+  RH_ERR_TRIANGLE_REPEATED_VERTEX = 82,
+  /**
+   * Every edge of the triangle is shorter than rayhit's `MIN_EDGE`
+   * (2^-40) in its largest component.
+   */
+  RH_ERR_TRIANGLE_TOO_SMALL = 83,
+  /**
+   * The triangle's vertices are collinear, or so nearly that f32 cannot
+   * tell which way it faces: the sine of some corner's angle is below
+   * rayhit's `MIN_SINE` (2^-18).
+   */
+  RH_ERR_TRIANGLE_COLLINEAR = 84,
+  /**
+   * A component of the box's `min` corner is NaN or infinite.
+   */
+  RH_ERR_BOX_MIN_NOT_FINITE = 96,
+  /**
+   * A component of the box's `max` corner is NaN or infinite.
+   */
+  RH_ERR_BOX_MAX_NOT_FINITE = 97,
+  /**
+   * A component of `min` or `max` exceeds `MAX_COORD` in magnitude.
+   */
+  RH_ERR_BOX_TOO_FAR = 98,
+  /**
+   * `min` exceeds `max` on some axis (`min == max`, a flat box, is
+   * accepted).
+   */
+  RH_ERR_BOX_INVERTED = 99,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -266,6 +321,54 @@ typedef struct rh_plane {
 } rh_plane;
 
 /**
+ * A triangle `v0 v1 v2`, two-sided unless `RH_FLAG_ONE_SIDED`.
+ *
+ * The winding gives the front face: the normal is (v1 - v0) x (v2 - v0)
+ * normalised, and a ray crossing against it is `entering`. Validated on
+ * every call: each vertex finite and within 2^40 of zero in each component
+ * (v0 first, then v1, then v2), no two vertices equal, the longest edge at
+ * least 2^-40 in its largest component, and the vertices not collinear
+ * (the sine of every corner's angle at least 2^-18). Shared edges
+ * and vertices of a mesh are watertight: a ray through one hits exactly
+ * one of the triangles that meet there (rayhit's robust test).
+ */
+typedef struct rh_triangle {
+  /**
+   * The first vertex.
+   */
+  struct rh_vec3 v0;
+  /**
+   * The second vertex.
+   */
+  struct rh_vec3 v1;
+  /**
+   * The third vertex.
+   */
+  struct rh_vec3 v2;
+} rh_triangle;
+
+/**
+ * The solid axis-aligned box `min <= p <= max` (componentwise). Takes no
+ * flags.
+ *
+ * Validated on every call: `min` finite, then `max` finite, each component
+ * of both within 2^40 of zero, and `min <= max` on every axis (equal on an
+ * axis is a flat box, a rectangle, which is accepted). A ray through an
+ * edge or a corner is never lost; a ray starting inside hits the face it
+ * leaves by.
+ */
+typedef struct rh_box {
+  /**
+   * The lower corner.
+   */
+  struct rh_vec3 min;
+  /**
+   * The upper corner.
+   */
+  struct rh_vec3 max;
+} rh_box;
+
+/**
  * The parameters of a shape: the member named by `rh_shape.tag`.
  *
  * Only that member is read, so only it need be initialised. `words` fixes
@@ -280,6 +383,14 @@ typedef union rh_shape_data {
    * With `RH_SHAPE_PLANE`.
    */
   struct rh_plane plane;
+  /**
+   * With `RH_SHAPE_TRIANGLE`.
+   */
+  struct rh_triangle triangle;
+  /**
+   * With `RH_SHAPE_BOX`.
+   */
+  struct rh_box box;
   /**
    * The payload as raw words; no family reads it.
    */
@@ -296,7 +407,8 @@ typedef union rh_shape_data {
  */
 typedef struct rh_shape {
   /**
-   * `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, ...: which member of `data`.
+   * `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, `RH_SHAPE_TRIANGLE`,
+   * `RH_SHAPE_BOX`: which member of `data`.
    * Any other value is `RH_ERR_UNKNOWN_TAG`.
    */
   uint32_t tag;
@@ -392,7 +504,8 @@ extern "C" {
  * 4. the ray: `RH_ERR_RAY_*`;
  * 5. each shape in index order: `RH_ERR_UNKNOWN_TAG`,
  *    `RH_ERR_NOT_COMPILED_IN`, `RH_ERR_BAD_FLAGS`, then the family's
- *    `RH_ERR_SPHERE_*` or `RH_ERR_PLANE_*`.
+ *    `RH_ERR_SPHERE_*`, `RH_ERR_PLANE_*`, `RH_ERR_TRIANGLE_*` or
+ *    `RH_ERR_BOX_*`.
  *
  * Every shape is validated on every call, so an invalid one fails the call
  * whatever the ray; `rh_shape_check` finds which. `count` = 0 is a miss.
@@ -476,6 +589,52 @@ rh_status rh_plane_intersect(const struct rh_plane *plane,
                              float t_min,
                              float t_max,
                              struct rh_hit *out_hit);
+
+/**
+ * The closest hit of `ray` on one triangle within (`t_min`, `t_max`);
+ * `flags` is 0 or `RH_FLAG_ONE_SIDED` (back faces culled: only crossings
+ * against the winding's normal count).
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+ * or the first error, checked as `rh_intersect` checks them: the pointers
+ * in parameter order, the range, the ray, then `RH_ERR_NOT_COMPILED_IN`
+ * (a library built without triangles), `RH_ERR_BAD_FLAGS` and the
+ * `RH_ERR_TRIANGLE_*` errors. The same answer as `rh_intersect` on a
+ * one-element array. `out_hit->error` bounds the distance of the point
+ * from the triangle's plane.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `triangle` and `ray` for
+ * reading, `out_hit` for writing and not overlapping them.
+ */
+rh_status rh_triangle_intersect(const struct rh_triangle *triangle,
+                                uint32_t flags,
+                                const struct rh_ray *ray,
+                                float t_min,
+                                float t_max,
+                                struct rh_hit *out_hit);
+
+/**
+ * The closest hit of `ray` on one axis-aligned box within (`t_min`,
+ * `t_max`): the face it enters by, or (from inside) the face it leaves by.
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+ * or the first error, checked as `rh_intersect` checks them: the pointers
+ * in parameter order, the range, the ray, then `RH_ERR_NOT_COMPILED_IN`
+ * (a library built without boxes) and the `RH_ERR_BOX_*` errors. The same
+ * answer as `rh_intersect` on a one-element array.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `box` and `ray` for
+ * reading, `out_hit` for writing and not overlapping them.
+ */
+rh_status rh_box_intersect(const struct rh_box *box,
+                           const struct rh_ray *ray,
+                           float t_min,
+                           float t_max,
+                           struct rh_hit *out_hit);
 
 /**
  * Validates one shape record as every query does: `RH_OK` if it is valid,

@@ -8,7 +8,12 @@
 
 use crate::status::rh_status::{self, *};
 use rayhit::glam::Vec3;
-#[cfg(any(feature = "sphere", feature = "plane"))]
+#[cfg(any(
+    feature = "sphere",
+    feature = "plane",
+    feature = "triangle",
+    feature = "box"
+))]
 use rayhit::Surface;
 use rayhit::{Hit, Interval, Ray};
 
@@ -28,17 +33,25 @@ pub const RH_SHAPE_SPHERE: u32 = 1;
 /// Tag of a plane record: `rh_shape.data.plane`.
 pub const RH_SHAPE_PLANE: u32 = 2;
 
+/// Tag of a triangle record: `rh_shape.data.triangle`.
+pub const RH_SHAPE_TRIANGLE: u32 = 3;
+
+/// Tag of an axis-aligned box record: `rh_shape.data.box`.
+pub const RH_SHAPE_BOX: u32 = 4;
+
 /// Flag: cull back faces. A ray crossing the surface along its normal (from
-/// the inside of the half-space, for a plane) does not hit it. Taken by
-/// planes; any other family refuses it with `RH_ERR_BAD_FLAGS`.
+/// the inside of the half-space, for a plane; from behind the winding, for a
+/// triangle) does not hit it. Taken by planes and triangles; any other
+/// family refuses it with `RH_ERR_BAD_FLAGS`.
 pub const RH_FLAG_ONE_SIDED: u32 = 1 << 0;
 
 /// The size of a shape record's payload in 32-bit words: 12 (48 bytes).
 ///
 /// The payload is sized for the largest fixed-size closed form planned (a
 /// quadric's ten coefficients), with room to spare, so that families added
-/// later fit in the same 56-byte record; families with variable-size data
-/// (polygons, CSG programs) will carry a pointer and a count in it.
+/// later fit in the same 56-byte record (a triangle takes 9 words, a box
+/// 6); families with variable-size data (polygons, CSG programs) will carry
+/// a pointer and a count in it.
 pub const RH_SHAPE_PAYLOAD_WORDS: usize = 12;
 
 /// A point or a vector.
@@ -101,6 +114,44 @@ pub struct rh_plane {
     pub d: f32,
 }
 
+/// A triangle `v0 v1 v2`, two-sided unless `RH_FLAG_ONE_SIDED`.
+///
+/// The winding gives the front face: the normal is (v1 - v0) x (v2 - v0)
+/// normalised, and a ray crossing against it is `entering`. Validated on
+/// every call: each vertex finite and within 2^40 of zero in each component
+/// (v0 first, then v1, then v2), no two vertices equal, the longest edge at
+/// least 2^-40 in its largest component, and the vertices not collinear
+/// (the sine of every corner's angle at least 2^-18). Shared edges
+/// and vertices of a mesh are watertight: a ray through one hits exactly
+/// one of the triangles that meet there (rayhit's robust test).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_triangle {
+    /// The first vertex.
+    pub v0: rh_vec3,
+    /// The second vertex.
+    pub v1: rh_vec3,
+    /// The third vertex.
+    pub v2: rh_vec3,
+}
+
+/// The solid axis-aligned box `min <= p <= max` (componentwise). Takes no
+/// flags.
+///
+/// Validated on every call: `min` finite, then `max` finite, each component
+/// of both within 2^40 of zero, and `min <= max` on every axis (equal on an
+/// axis is a flat box, a rectangle, which is accepted). A ray through an
+/// edge or a corner is never lost; a ray starting inside hits the face it
+/// leaves by.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_box {
+    /// The lower corner.
+    pub min: rh_vec3,
+    /// The upper corner.
+    pub max: rh_vec3,
+}
+
 /// The parameters of a shape: the member named by `rh_shape.tag`.
 ///
 /// Only that member is read, so only it need be initialised. `words` fixes
@@ -112,6 +163,10 @@ pub union rh_shape_data {
     pub sphere: rh_sphere,
     /// With `RH_SHAPE_PLANE`.
     pub plane: rh_plane,
+    /// With `RH_SHAPE_TRIANGLE`.
+    pub triangle: rh_triangle,
+    /// With `RH_SHAPE_BOX`.
+    pub r#box: rh_box,
     /// The payload as raw words; no family reads it.
     pub words: [u32; RH_SHAPE_PAYLOAD_WORDS],
 }
@@ -125,7 +180,8 @@ pub union rh_shape_data {
 #[repr(C)]
 #[derive(Clone, Copy)]
 pub struct rh_shape {
-    /// `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, ...: which member of `data`.
+    /// `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, `RH_SHAPE_TRIANGLE`,
+    /// `RH_SHAPE_BOX`: which member of `data`.
     /// Any other value is `RH_ERR_UNKNOWN_TAG`.
     pub tag: u32,
     /// `RH_FLAG_*` bits the family takes; 0 for none. Others are
@@ -170,6 +226,8 @@ const _: () = {
     assert!(size_of::<rh_ray>() == 24 && align_of::<rh_ray>() == 4);
     assert!(size_of::<rh_sphere>() == 16 && align_of::<rh_sphere>() == 4);
     assert!(size_of::<rh_plane>() == 16 && align_of::<rh_plane>() == 4);
+    assert!(size_of::<rh_triangle>() == 36 && align_of::<rh_triangle>() == 4);
+    assert!(size_of::<rh_box>() == 24 && align_of::<rh_box>() == 4);
     assert!(size_of::<rh_shape_data>() == 4 * RH_SHAPE_PAYLOAD_WORDS);
     assert!(size_of::<rh_shape>() == 56 && align_of::<rh_shape>() == 4);
     assert!(size_of::<rh_hit>() == 40 && align_of::<rh_hit>() == 4);
@@ -229,6 +287,32 @@ impl rh_shape {
         }
     }
 
+    /// A triangle record with `flags`, its payload's other words zero.
+    pub fn triangle(triangle: rh_triangle, flags: u32) -> rh_shape {
+        let mut data = rh_shape_data {
+            words: [0; RH_SHAPE_PAYLOAD_WORDS],
+        };
+        data.triangle = triangle;
+        rh_shape {
+            tag: RH_SHAPE_TRIANGLE,
+            flags,
+            data,
+        }
+    }
+
+    /// A box record, its payload's other words zero.
+    pub fn aabb(aabb: rh_box) -> rh_shape {
+        let mut data = rh_shape_data {
+            words: [0; RH_SHAPE_PAYLOAD_WORDS],
+        };
+        data.r#box = aabb;
+        rh_shape {
+            tag: RH_SHAPE_BOX,
+            flags: 0,
+            data,
+        }
+    }
+
     /// The validated shape, or why not: in this order, an unknown tag, a
     /// family not compiled in, flags the family does not take, and the
     /// family constructor's error.
@@ -236,8 +320,9 @@ impl rh_shape {
     /// # Safety
     ///
     /// The member of `data` that `tag` names must be initialised (a record
-    /// made by [`rh_shape::sphere`] or [`rh_shape::plane`], or filled in by
-    /// C as `rh_shape` documents).
+    /// made by [`rh_shape::sphere`], [`rh_shape::plane`],
+    /// [`rh_shape::triangle`] or [`rh_shape::aabb`], or filled in by C as
+    /// `rh_shape` documents).
     pub(crate) unsafe fn validate(&self) -> Result<Shape, rh_status> {
         match self.tag {
             // SAFETY: the tag names the sphere member, which the caller
@@ -246,13 +331,25 @@ impl rh_shape {
             RH_SHAPE_SPHERE => unsafe { self.data.sphere }.validate(self.flags),
             // SAFETY: as above, for the plane member.
             RH_SHAPE_PLANE => unsafe { self.data.plane }.validate(self.flags),
+            // SAFETY: as above, for the triangle member.
+            RH_SHAPE_TRIANGLE => unsafe { self.data.triangle }.validate(self.flags),
+            // SAFETY: as above, for the box member.
+            RH_SHAPE_BOX => unsafe { self.data.r#box }.validate(self.flags),
             _ => Err(RH_ERR_UNKNOWN_TAG),
         }
     }
 }
 
 /// `RH_ERR_BAD_FLAGS` unless `flags` uses only the bits in `allowed`.
-#[cfg_attr(not(any(feature = "sphere", feature = "plane")), allow(dead_code))]
+#[cfg_attr(
+    not(any(
+        feature = "sphere",
+        feature = "plane",
+        feature = "triangle",
+        feature = "box"
+    )),
+    allow(dead_code)
+)]
 fn check_flags(flags: u32, allowed: u32) -> Result<(), rh_status> {
     if flags & !allowed == 0 {
         Ok(())
@@ -302,6 +399,47 @@ impl rh_plane {
     }
 }
 
+impl rh_triangle {
+    /// The validated triangle, one-sided if `flags` has
+    /// `RH_FLAG_ONE_SIDED`, or the status of the refusal:
+    /// `RH_ERR_NOT_COMPILED_IN` without the `triangle` feature.
+    pub(crate) fn validate(&self, flags: u32) -> Result<Shape, rh_status> {
+        #[cfg(feature = "triangle")]
+        {
+            check_flags(flags, RH_FLAG_ONE_SIDED)?;
+            let triangle = rayhit::Triangle::new(self.v0.into(), self.v1.into(), self.v2.into())?;
+            Ok(Shape::Triangle(if flags & RH_FLAG_ONE_SIDED != 0 {
+                triangle.one_sided()
+            } else {
+                triangle
+            }))
+        }
+        #[cfg(not(feature = "triangle"))]
+        {
+            let _ = (self, flags);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    }
+}
+
+impl rh_box {
+    /// The validated box (boxes take no flags), or the status of the
+    /// refusal: `RH_ERR_NOT_COMPILED_IN` without the `box` feature.
+    pub(crate) fn validate(&self, flags: u32) -> Result<Shape, rh_status> {
+        #[cfg(feature = "box")]
+        {
+            check_flags(flags, 0)?;
+            let aabb = rayhit::Aabb::new(self.min.into(), self.max.into())?;
+            Ok(Shape::Aabb(aabb))
+        }
+        #[cfg(not(feature = "box"))]
+        {
+            let _ = (self, flags);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    }
+}
+
 /// A validated shape of any family compiled in.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Shape {
@@ -311,12 +449,23 @@ pub(crate) enum Shape {
     /// A plane, possibly one-sided.
     #[cfg(feature = "plane")]
     Plane(rayhit::Plane),
+    /// A triangle, possibly one-sided.
+    #[cfg(feature = "triangle")]
+    Triangle(rayhit::Triangle),
+    /// An axis-aligned box.
+    #[cfg(feature = "box")]
+    Aabb(rayhit::Aabb),
 }
 
 impl Shape {
     /// rayhit's closest hit of this shape.
     #[cfg_attr(
-        not(any(feature = "sphere", feature = "plane")),
+        not(any(
+            feature = "sphere",
+            feature = "plane",
+            feature = "triangle",
+            feature = "box"
+        )),
         allow(unused_variables)
     )]
     pub(crate) fn closest_hit(&self, ray: &Ray, range: Interval) -> Option<Hit> {
@@ -325,12 +474,21 @@ impl Shape {
             Shape::Sphere(s) => s.closest_hit(ray, range),
             #[cfg(feature = "plane")]
             Shape::Plane(p) => p.closest_hit(ray, range),
+            #[cfg(feature = "triangle")]
+            Shape::Triangle(t) => t.closest_hit(ray, range),
+            #[cfg(feature = "box")]
+            Shape::Aabb(b) => b.closest_hit(ray, range),
         }
     }
 
     /// rayhit's any-hit test of this shape.
     #[cfg_attr(
-        not(any(feature = "sphere", feature = "plane")),
+        not(any(
+            feature = "sphere",
+            feature = "plane",
+            feature = "triangle",
+            feature = "box"
+        )),
         allow(unused_variables)
     )]
     pub(crate) fn any_hit(&self, ray: &Ray, range: Interval) -> bool {
@@ -339,6 +497,10 @@ impl Shape {
             Shape::Sphere(s) => s.any_hit(ray, range),
             #[cfg(feature = "plane")]
             Shape::Plane(p) => p.any_hit(ray, range),
+            #[cfg(feature = "triangle")]
+            Shape::Triangle(t) => t.any_hit(ray, range),
+            #[cfg(feature = "box")]
+            Shape::Aabb(b) => b.any_hit(ray, range),
         }
     }
 }

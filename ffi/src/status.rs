@@ -7,9 +7,9 @@ use core::ffi::CStr;
 ///
 /// The values are stable and grouped by what was refused: 2-15 the call's
 /// own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
-/// family of surfaces (48 spheres, 64 planes; later families take the next
-/// blocks). Each value of a family's block is one of rayhit's typed
-/// constructor errors for that family.
+/// family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes;
+/// later families take the next blocks). Each value of a family's block is
+/// one of rayhit's typed constructor errors for that family.
 ///
 /// A call checks its inputs in a documented order (see `rh_intersect`) and
 /// returns the status of the first refusal, so equal inputs give equal
@@ -56,7 +56,7 @@ pub enum rh_status {
     /// build of the library by its cargo features.
     RH_ERR_NOT_COMPILED_IN = 33,
     /// A flag bit is set that is undefined, or that the shape's family does
-    /// not take (`RH_FLAG_ONE_SIDED` on a sphere).
+    /// not take (`RH_FLAG_ONE_SIDED` on a sphere or a box).
     RH_ERR_BAD_FLAGS = 34,
 
     /// A component of the sphere's centre is NaN or infinite.
@@ -83,6 +83,33 @@ pub enum rh_status {
     /// A non-zero coefficient of (a, b, c) is below 2^-100 of the largest:
     /// f32 cannot carry the tilt it gives the plane.
     RH_ERR_PLANE_NORMAL_SKEWED = 68,
+
+    /// A component of a vertex of the triangle is NaN or infinite (the
+    /// vertices are checked in order v0, v1, v2, each for this and then
+    /// `RH_ERR_TRIANGLE_VERTEX_TOO_FAR`).
+    RH_ERR_TRIANGLE_VERTEX_NOT_FINITE = 80,
+    /// A component of a vertex of the triangle exceeds `MAX_COORD` in
+    /// magnitude.
+    RH_ERR_TRIANGLE_VERTEX_TOO_FAR = 81,
+    /// Two vertices of the triangle are equal.
+    RH_ERR_TRIANGLE_REPEATED_VERTEX = 82,
+    /// Every edge of the triangle is shorter than rayhit's `MIN_EDGE`
+    /// (2^-40) in its largest component.
+    RH_ERR_TRIANGLE_TOO_SMALL = 83,
+    /// The triangle's vertices are collinear, or so nearly that f32 cannot
+    /// tell which way it faces: the sine of some corner's angle is below
+    /// rayhit's `MIN_SINE` (2^-18).
+    RH_ERR_TRIANGLE_COLLINEAR = 84,
+
+    /// A component of the box's `min` corner is NaN or infinite.
+    RH_ERR_BOX_MIN_NOT_FINITE = 96,
+    /// A component of the box's `max` corner is NaN or infinite.
+    RH_ERR_BOX_MAX_NOT_FINITE = 97,
+    /// A component of `min` or `max` exceeds `MAX_COORD` in magnitude.
+    RH_ERR_BOX_TOO_FAR = 98,
+    /// `min` exceeds `max` on some axis (`min == max`, a flat box, is
+    /// accepted).
+    RH_ERR_BOX_INVERTED = 99,
 }
 
 use rh_status::*;
@@ -116,6 +143,15 @@ impl rh_status {
             66 => RH_ERR_PLANE_OFFSET_NOT_FINITE,
             67 => RH_ERR_PLANE_OFFSET_TOO_FAR,
             68 => RH_ERR_PLANE_NORMAL_SKEWED,
+            80 => RH_ERR_TRIANGLE_VERTEX_NOT_FINITE,
+            81 => RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+            82 => RH_ERR_TRIANGLE_REPEATED_VERTEX,
+            83 => RH_ERR_TRIANGLE_TOO_SMALL,
+            84 => RH_ERR_TRIANGLE_COLLINEAR,
+            96 => RH_ERR_BOX_MIN_NOT_FINITE,
+            97 => RH_ERR_BOX_MAX_NOT_FINITE,
+            98 => RH_ERR_BOX_TOO_FAR,
+            99 => RH_ERR_BOX_INVERTED,
             _ => return None,
         })
     }
@@ -153,6 +189,15 @@ impl rh_status {
             RH_ERR_PLANE_OFFSET_NOT_FINITE => c"RH_ERR_PLANE_OFFSET_NOT_FINITE",
             RH_ERR_PLANE_OFFSET_TOO_FAR => c"RH_ERR_PLANE_OFFSET_TOO_FAR",
             RH_ERR_PLANE_NORMAL_SKEWED => c"RH_ERR_PLANE_NORMAL_SKEWED",
+            RH_ERR_TRIANGLE_VERTEX_NOT_FINITE => c"RH_ERR_TRIANGLE_VERTEX_NOT_FINITE",
+            RH_ERR_TRIANGLE_VERTEX_TOO_FAR => c"RH_ERR_TRIANGLE_VERTEX_TOO_FAR",
+            RH_ERR_TRIANGLE_REPEATED_VERTEX => c"RH_ERR_TRIANGLE_REPEATED_VERTEX",
+            RH_ERR_TRIANGLE_TOO_SMALL => c"RH_ERR_TRIANGLE_TOO_SMALL",
+            RH_ERR_TRIANGLE_COLLINEAR => c"RH_ERR_TRIANGLE_COLLINEAR",
+            RH_ERR_BOX_MIN_NOT_FINITE => c"RH_ERR_BOX_MIN_NOT_FINITE",
+            RH_ERR_BOX_MAX_NOT_FINITE => c"RH_ERR_BOX_MAX_NOT_FINITE",
+            RH_ERR_BOX_TOO_FAR => c"RH_ERR_BOX_TOO_FAR",
+            RH_ERR_BOX_INVERTED => c"RH_ERR_BOX_INVERTED",
         }
     }
 }
@@ -198,6 +243,38 @@ impl From<rayhit::PlaneError> for rh_status {
             E::OffsetNotFinite => RH_ERR_PLANE_OFFSET_NOT_FINITE,
             E::OffsetTooFar => RH_ERR_PLANE_OFFSET_TOO_FAR,
             E::NormalSkewed => RH_ERR_PLANE_NORMAL_SKEWED,
+        }
+    }
+}
+
+/// Each of rayhit's triangle errors has its status (no wildcard, as above).
+/// The vertex a `VertexNotFinite` or `VertexTooFar` names is not part of
+/// the status: the vertices are checked in order, so it is the first bad
+/// one.
+#[cfg(feature = "triangle")]
+impl From<rayhit::TriangleError> for rh_status {
+    fn from(error: rayhit::TriangleError) -> rh_status {
+        use rayhit::TriangleError as E;
+        match error {
+            E::VertexNotFinite(_) => RH_ERR_TRIANGLE_VERTEX_NOT_FINITE,
+            E::VertexTooFar(_) => RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+            E::RepeatedVertex => RH_ERR_TRIANGLE_REPEATED_VERTEX,
+            E::TooSmall => RH_ERR_TRIANGLE_TOO_SMALL,
+            E::Collinear => RH_ERR_TRIANGLE_COLLINEAR,
+        }
+    }
+}
+
+/// Each of rayhit's box errors has its status (no wildcard, as above).
+#[cfg(feature = "box")]
+impl From<rayhit::AabbError> for rh_status {
+    fn from(error: rayhit::AabbError) -> rh_status {
+        use rayhit::AabbError as E;
+        match error {
+            E::MinNotFinite => RH_ERR_BOX_MIN_NOT_FINITE,
+            E::MaxNotFinite => RH_ERR_BOX_MAX_NOT_FINITE,
+            E::TooFar => RH_ERR_BOX_TOO_FAR,
+            E::Inverted => RH_ERR_BOX_INVERTED,
         }
     }
 }

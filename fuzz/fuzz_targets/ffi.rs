@@ -10,12 +10,18 @@
 //! 1. the scale s = 2^k, k in [−20, 40] (1 byte), and the number of records
 //!    n in [0, 8] (1 byte);
 //! 2. each record's kind (1 byte) and contents: all 56 bytes raw (tag and
-//!    flags too); a tag among 0–3 and `u32::MAX` with raw flags and payload;
-//!    a plausible sphere (centre in s·[−1, 1]³, radius s·2^−j·[1, 2]) or
-//!    plane (a normal in [−1, 1]³ through a point in s·[−1, 1]³), each
-//!    with flags 0 three times in four, else `RH_FLAG_ONE_SIDED` or raw;
+//!    flags too); a tag among 0–5 and `u32::MAX` with raw flags and payload;
+//!    a plausible sphere (centre in s·[−1, 1]³, radius s·2^−j·[1, 2]),
+//!    plane (a normal in [−1, 1]³ through a point in s·[−1, 1]³), triangle
+//!    (vertices in a cube of side s·2^−j somewhere in s·[−1, 1]³, or, one
+//!    time in three, sharing an edge with the previous triangle, reversed,
+//!    as a mesh does), or box (centre in s·[−1, 1]³, half-sizes
+//!    s·2^−j·[0, 1], one axis flat one time in eight), each with flags 0
+//!    three times in four, else `RH_FLAG_ONE_SIDED` or raw;
 //! 3. the ray: raw f32 bits in raw mode, else an origin in 2s·[−1, 1]³ aimed
-//!    at a record's point (one time in two), random, or along an axis;
+//!    at a record's point (one time in two: a sphere's centre, a point of a
+//!    plane, a triangle's vertex, edge midpoint or inside, a box's corner,
+//!    edge midpoint or centre), random, or along an axis;
 //! 4. the t range ([`Bytes::range`]);
 //! 5. a fault byte: one time in eight, its next byte's bits make each
 //!    pointer NULL or misaligned; one time in sixteen the count becomes
@@ -24,7 +30,9 @@
 //! # Invariants
 //!
 //! For `rh_intersect`, `rh_any_hit`, `rh_shape_check` and, on each record,
-//! `rh_sphere_intersect` or `rh_plane_intersect`:
+//! `rh_sphere_intersect`, `rh_plane_intersect`, `rh_triangle_intersect` or
+//! `rh_box_intersect` (by its tag; any other tag's payload read as a
+//! sphere):
 //!
 //! - the status is the oracle's: the first refusal in the documented order
 //!   (pointers, count, range, ray, then each record's tag, flags and
@@ -52,15 +60,21 @@ use libfuzzer_sys::fuzz_target;
 use rayhit::glam::Vec3;
 use rayhit::math::Libm;
 use rayhit::{
-    normal_tolerance, Hit, Interval, Plane, PlaneError, Ray, RayError, Sphere, SphereError, Surface,
+    normal_tolerance, Aabb, AabbError, Hit, Interval, Plane, PlaneError, Ray, RayError, Sphere,
+    SphereError, Surface, Triangle, TriangleError,
 };
 use rayhit_ffi::{
-    rh_any_hit, rh_family_available, rh_hit, rh_intersect, rh_plane, rh_plane_intersect, rh_ray,
-    rh_shape, rh_shape_check, rh_sphere, rh_sphere_intersect, rh_status, rh_status_name, rh_vec3,
-    RH_FLAG_ONE_SIDED, RH_MAX_SHAPES, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SPHERE,
+    rh_any_hit, rh_box, rh_box_intersect, rh_family_available, rh_hit, rh_intersect, rh_plane,
+    rh_plane_intersect, rh_ray, rh_shape, rh_shape_check, rh_sphere, rh_sphere_intersect,
+    rh_status, rh_status_name, rh_triangle, rh_triangle_intersect, rh_vec3, RH_FLAG_ONE_SIDED,
+    RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SPHERE,
+    RH_SHAPE_TRIANGLE,
 };
 use rayhit_fuzz::{check_hit, is_raw_mode, position3, pow2, Bytes};
-use rayhit_reference::{plane as plane_reference, sphere as sphere_reference};
+use rayhit_reference::{
+    boxes as box_reference, plane as plane_reference, sphere as sphere_reference,
+    triangle as triangle_reference,
+};
 
 use rh_status::*;
 
@@ -148,21 +162,32 @@ fn decode(data: &[u8]) -> Case {
     let n = usize::from(b.choice(MAX_RECORDS as u8 + 1));
     let mut records = Vec::with_capacity(n);
     let mut points = Vec::with_capacity(n);
+    // The last structured triangle's vertices, for a neighbour to share an
+    // edge with.
+    let mut last_triangle: Option<[[f32; 3]; 3]> = None;
     for _ in 0..n {
-        let (record, point) = match b.choice(8) {
+        let (record, point) = match b.choice(12) {
             0 => {
                 let mut r = blank(b.word(), b.word());
                 r.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
                 (r, None)
             }
             1 => {
-                const TAGS: [u32; 5] = [0, RH_SHAPE_SPHERE, RH_SHAPE_PLANE, 3, u32::MAX];
-                let tag = TAGS[usize::from(b.choice(5))];
+                const TAGS: [u32; 7] = [
+                    0,
+                    RH_SHAPE_SPHERE,
+                    RH_SHAPE_PLANE,
+                    RH_SHAPE_TRIANGLE,
+                    RH_SHAPE_BOX,
+                    5,
+                    u32::MAX,
+                ];
+                let tag = TAGS[usize::from(b.choice(7))];
                 let mut r = blank(tag, u32::from(b.choice(4)));
                 r.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
                 (r, None)
             }
-            2..=4 => {
+            2..=3 => {
                 let centre = position3(b.signed3().map(|x| x * scale));
                 let radius = (scale * pow2(-i32::from(b.choice(21))) * (1.0 + b.unit())) as f32;
                 let mut r = rh_shape::sphere(rh_sphere {
@@ -172,7 +197,7 @@ fn decode(data: &[u8]) -> Case {
                 r.flags = flags(&mut b);
                 (r, Some(Vec3::from(centre)))
             }
-            _ => {
+            4..=5 => {
                 let normal = Vec3::from(b.signed3().map(|x| x as f32));
                 let p0 = Vec3::from(position3(b.signed3().map(|x| x * scale)));
                 let d = -normal.dot(p0);
@@ -183,6 +208,64 @@ fn decode(data: &[u8]) -> Case {
                     d,
                 };
                 (rh_shape::plane(plane, flags(&mut b)), Some(p0))
+            }
+            6..=8 => {
+                let size = scale * pow2(-i32::from(b.choice(21)));
+                let base = b.signed3().map(|x| x * scale);
+                let vertex = |b: &mut Bytes| {
+                    let offset = b.signed3();
+                    position3([0, 1, 2].map(|i| base[i] + offset[i] * size))
+                };
+                let vertices = match last_triangle {
+                    // The previous triangle's edge v0 v1 as v1 v0: a
+                    // consistently wound neighbour.
+                    Some(last) if b.choice(3) == 0 => {
+                        let far = vertex(&mut b);
+                        [last[1], last[0], far]
+                    }
+                    _ => [vertex(&mut b), vertex(&mut b), vertex(&mut b)],
+                };
+                last_triangle = Some(vertices);
+                let [v0, v1, v2] = vertices.map(Vec3::from);
+                let point = match b.choice(4) {
+                    0 => v0,
+                    1 => (v0 + v1) * 0.5,
+                    _ => {
+                        let (u, v) = (b.unit() as f32, b.unit() as f32);
+                        v0 + (v1 - v0) * u * (1.0 - v) + (v2 - v0) * v * (1.0 - u)
+                    }
+                };
+                let triangle = rh_triangle {
+                    v0: vec3(vertices[0]),
+                    v1: vec3(vertices[1]),
+                    v2: vec3(vertices[2]),
+                };
+                (rh_shape::triangle(triangle, flags(&mut b)), Some(point))
+            }
+            _ => {
+                let centre = b.signed3().map(|x| x * scale);
+                let size = scale * pow2(-i32::from(b.choice(21)));
+                let flat = usize::from(b.choice(24));
+                let half: [f64; 3] =
+                    core::array::from_fn(|i| if i == flat { 0.0 } else { size * b.unit() });
+                let min = position3([0, 1, 2].map(|i| centre[i] - half[i]));
+                let max = position3([0, 1, 2].map(|i| centre[i] + half[i]));
+                let (lo, hi) = (Vec3::from(min), Vec3::from(max));
+                let point = match b.choice(4) {
+                    0 => Vec3::new(
+                        if b.flag() { lo.x } else { hi.x },
+                        if b.flag() { lo.y } else { hi.y },
+                        if b.flag() { lo.z } else { hi.z },
+                    ),
+                    1 => Vec3::new(lo.x, hi.y, (lo.z + hi.z) * 0.5),
+                    _ => (lo + hi) * 0.5,
+                };
+                let mut record = rh_shape::aabb(rh_box {
+                    min: vec3(min),
+                    max: vec3(max),
+                });
+                record.flags = flags(&mut b);
+                (record, Some(point))
             }
         };
         records.push(record);
@@ -292,11 +375,34 @@ fn plane_status(e: PlaneError) -> rh_status {
     }
 }
 
+/// The header's status for each of rayhit's triangle errors.
+fn triangle_status(e: TriangleError) -> rh_status {
+    match e {
+        TriangleError::VertexNotFinite(_) => RH_ERR_TRIANGLE_VERTEX_NOT_FINITE,
+        TriangleError::VertexTooFar(_) => RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+        TriangleError::RepeatedVertex => RH_ERR_TRIANGLE_REPEATED_VERTEX,
+        TriangleError::TooSmall => RH_ERR_TRIANGLE_TOO_SMALL,
+        TriangleError::Collinear => RH_ERR_TRIANGLE_COLLINEAR,
+    }
+}
+
+/// The header's status for each of rayhit's box errors.
+fn box_status(e: AabbError) -> rh_status {
+    match e {
+        AabbError::MinNotFinite => RH_ERR_BOX_MIN_NOT_FINITE,
+        AabbError::MaxNotFinite => RH_ERR_BOX_MAX_NOT_FINITE,
+        AabbError::TooFar => RH_ERR_BOX_TOO_FAR,
+        AabbError::Inverted => RH_ERR_BOX_INVERTED,
+    }
+}
+
 /// A record validated by rayhit's constructors, with the raw parameters the
 /// reference measures distances from.
 enum Valid {
     Sphere(Sphere, [f32; 3], f32),
     Plane(Plane, [f32; 4]),
+    Triangle(Triangle, [[f32; 3]; 3]),
+    Box(Aabb, [f32; 3], [f32; 3]),
 }
 
 impl Valid {
@@ -304,6 +410,8 @@ impl Valid {
         match self {
             Valid::Sphere(s, ..) => s,
             Valid::Plane(p, _) => p,
+            Valid::Triangle(t, _) => t,
+            Valid::Box(b, ..) => b,
         }
     }
 
@@ -314,6 +422,10 @@ impl Valid {
                 sphere_reference::distance_to_surface(p, centre, radius)
             }
             Valid::Plane(_, coefficients) => plane_reference::distance_to_surface(p, coefficients),
+            // The bound speaks of the triangle's plane (the barycentrics say
+            // how far inside the point is).
+            Valid::Triangle(_, vertices) => triangle_reference::distance_to_plane(p, vertices),
+            Valid::Box(_, min, max) => box_reference::distance_to_surface(p, min, max),
         }
     }
 }
@@ -329,6 +441,18 @@ fn sphere_of(record: &rh_shape) -> rh_sphere {
 fn plane_of(record: &rh_shape) -> rh_plane {
     // SAFETY: as in `sphere_of`.
     unsafe { record.data.plane }
+}
+
+/// The triangle of a record's payload (whatever its tag).
+fn triangle_of(record: &rh_shape) -> rh_triangle {
+    // SAFETY: as in `sphere_of`.
+    unsafe { record.data.triangle }
+}
+
+/// The box of a record's payload (whatever its tag).
+fn box_of(record: &rh_shape) -> rh_box {
+    // SAFETY: as in `sphere_of`.
+    unsafe { record.data.r#box }
 }
 
 fn make_sphere(s: &rh_sphere) -> Result<Valid, rh_status> {
@@ -351,12 +475,36 @@ fn make_plane(p: &rh_plane, flags: u32) -> Result<Valid, rh_status> {
     Ok(Valid::Plane(plane, [p.a, p.b, p.c, p.d]))
 }
 
+fn make_triangle(t: &rh_triangle, flags: u32) -> Result<Valid, rh_status> {
+    if flags & !RH_FLAG_ONE_SIDED != 0 {
+        return Err(RH_ERR_BAD_FLAGS);
+    }
+    let v = [t.v0, t.v1, t.v2].map(|p| [p.x, p.y, p.z]);
+    let triangle = Triangle::new(v[0].into(), v[1].into(), v[2].into()).map_err(triangle_status)?;
+    let triangle = if flags & RH_FLAG_ONE_SIDED != 0 {
+        triangle.one_sided()
+    } else {
+        triangle
+    };
+    Ok(Valid::Triangle(triangle, v))
+}
+
+fn make_box(b: &rh_box) -> Result<Valid, rh_status> {
+    let (min, max) = ([b.min.x, b.min.y, b.min.z], [b.max.x, b.max.y, b.max.z]);
+    Aabb::new(min.into(), max.into())
+        .map(|aabb| Valid::Box(aabb, min, max))
+        .map_err(box_status)
+}
+
 /// The verdict on one record: tag, then flags, then the constructor.
 fn validate(record: &rh_shape) -> Result<Valid, rh_status> {
     match record.tag {
         RH_SHAPE_SPHERE if record.flags != 0 => Err(RH_ERR_BAD_FLAGS),
         RH_SHAPE_SPHERE => make_sphere(&sphere_of(record)),
         RH_SHAPE_PLANE => make_plane(&plane_of(record), record.flags),
+        RH_SHAPE_TRIANGLE => make_triangle(&triangle_of(record), record.flags),
+        RH_SHAPE_BOX if record.flags != 0 => Err(RH_ERR_BAD_FLAGS),
+        RH_SHAPE_BOX => make_box(&box_of(record)),
         _ => Err(RH_ERR_UNKNOWN_TAG),
     }
 }
@@ -670,7 +818,10 @@ fn check(case: &Case) {
         );
         assert_eq!(
             rh_family_available(record.tag),
-            record.tag == RH_SHAPE_SPHERE || record.tag == RH_SHAPE_PLANE,
+            matches!(
+                record.tag,
+                RH_SHAPE_SPHERE | RH_SHAPE_PLANE | RH_SHAPE_TRIANGLE | RH_SHAPE_BOX
+            ),
             "rh_family_available({})",
             record.tag
         );
@@ -678,7 +829,30 @@ fn check(case: &Case) {
             .and_then(|()| pointer_status(case.out_at))
             .and_then(|()| one_ray_oracle(case));
         let mut out = Out::new(case.out_at);
-        let (what, status, oracle) = if record.tag == RH_SHAPE_PLANE {
+        let (what, status, oracle) = if record.tag == RH_SHAPE_TRIANGLE {
+            let triangle = triangle_of(record);
+            let oracle = oracle.and_then(|ray| Ok((ray, make_triangle(&triangle, record.flags)?)));
+            // SAFETY: `triangle` is readable; the ray and output pointers
+            // are valid wherever they are not NULL or misaligned.
+            let status = unsafe {
+                rh_triangle_intersect(
+                    &triangle,
+                    record.flags,
+                    ray,
+                    range.min,
+                    range.max,
+                    out.pointer(),
+                )
+            };
+            ("rh_triangle_intersect", status, oracle)
+        } else if record.tag == RH_SHAPE_BOX {
+            let aabb = box_of(record);
+            let oracle = oracle.and_then(|ray| Ok((ray, make_box(&aabb)?)));
+            // SAFETY: as above.
+            let status =
+                unsafe { rh_box_intersect(&aabb, ray, range.min, range.max, out.pointer()) };
+            ("rh_box_intersect", status, oracle)
+        } else if record.tag == RH_SHAPE_PLANE {
             let plane = plane_of(record);
             let oracle = oracle.and_then(|ray| Ok((ray, make_plane(&plane, record.flags)?)));
             // SAFETY: `plane` is readable; the ray and output pointers are

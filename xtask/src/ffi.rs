@@ -68,7 +68,17 @@ const HOST_FEATURE_SETS: &[&[&str]] = &[
         "sphere,panic-handler",
     ],
     &["--no-default-features", "--features", "plane,panic-handler"],
-    &["--no-default-features", "--features", "std,sphere,plane"],
+    &[
+        "--no-default-features",
+        "--features",
+        "triangle,panic-handler",
+    ],
+    &["--no-default-features", "--features", "box,panic-handler"],
+    &[
+        "--no-default-features",
+        "--features",
+        "std,sphere,plane,triangle,box",
+    ],
 ];
 
 /// The feature sets clippy checks for the Cortex-M target.
@@ -203,7 +213,7 @@ pub fn run(args: &[String]) -> Result {
     step("C host test (gcc, AddressSanitizer, UBSan)");
     // RH_TEST_FAMILIES: the families each library holds, as bits 1 << tag.
     for (sphere_only, families, name) in [
-        (false, "6", "host_test"),
+        (false, "30", "host_test"),
         (true, "2", "host_test_sphere_only"),
     ] {
         let binary = paths.out.join(name);
@@ -236,7 +246,7 @@ pub fn run(args: &[String]) -> Result {
             .args(M4F_FLAGS)
             .args(["-ffunction-sections", "-fdata-sections"])
             .args(["--specs=rdimon.specs", "-nostartfiles"])
-            .arg("-DRH_TEST_FAMILIES=6")
+            .arg("-DRH_TEST_FAMILIES=30")
             .arg("-I")
             .arg(paths.ffi.join("include"))
             .arg("-I")

@@ -1,5 +1,6 @@
-//! parry3d's `Ball` and `HalfSpace` as variants `parry3d` of the sphere and
-//! plane families, on the same corpus queries.
+//! parry3d's `Ball`, `HalfSpace`, `Triangle` and `Cuboid` as variants
+//! `parry3d` of the sphere, plane, triangle and box families, on the same
+//! corpus queries.
 //!
 //! Each peer casts parry's local-frame ray (the ray translated by the
 //! shape's position, three subtractions done here), not a ray through a
@@ -7,16 +8,20 @@
 //! translation does not need. parry answers t ≥ 0 only: a hit outside the
 //! query's interval, or any hit for an interval below zero, is a miss. Its
 //! answer has no error bound and no entering flag; those fields are zero.
-//! The ball is cast as a solid (an origin inside is a hit at t = 0, parry's
-//! convention), the half-space as its boundary, as in the report.
+//! The ball and the cuboid are cast as solids (an origin inside is a hit at
+//! t = 0, parry's convention), the half-space as its boundary, as in the
+//! report; the cuboid is centred at the origin of its frame, the ray moved
+//! by the box's f32 centre.
 
 use parry3d::math::Vector;
 use parry3d::query::{Ray, RayCast, RayIntersection};
-use parry3d::shape::{Ball, HalfSpace};
+use parry3d::shape::{Ball, Cuboid, HalfSpace, Triangle};
 use rayhit::glam::Vec3;
 use rayhit::{Hit, Interval};
+use rayhit_corpus::boxes::{self, BoxQuery};
 use rayhit_corpus::plane::{self, PlaneQuery};
 use rayhit_corpus::sphere::{self, SphereQuery};
+use rayhit_corpus::triangle::{self, TriangleQuery};
 use rayhit_corpus::{Answer, Family, Variant, Visitor};
 
 /// Calls `visitor` with each family that has a peer, holding only the
@@ -35,6 +40,20 @@ pub fn visit(visitor: &mut impl Visitor) {
             run: half_space,
         }],
         ..plane::FAMILY
+    });
+    visitor.family(&Family {
+        variants: &[Variant {
+            name: "parry3d",
+            run: triangle,
+        }],
+        ..triangle::FAMILY
+    });
+    visitor.family(&Family {
+        variants: &[Variant {
+            name: "parry3d",
+            run: cuboid,
+        }],
+        ..boxes::FAMILY
     });
 }
 
@@ -79,6 +98,26 @@ fn half_space(q: &PlaneQuery) -> Answer {
     let ray = Ray::new(vector(q.ray.origin() - foot), vector(q.ray.direction()));
     answer(
         shape.cast_local_ray_and_get_normal(&ray, reach(q.range), false),
+        q.range,
+    )
+}
+
+fn triangle(q: &TriangleQuery) -> Answer {
+    let [a, b, c] = q.triangle.vertices().map(vector);
+    let ray = Ray::new(vector(q.ray.origin()), vector(q.ray.direction()));
+    answer(
+        Triangle::new(a, b, c).cast_local_ray_and_get_normal(&ray, reach(q.range), false),
+        q.range,
+    )
+}
+
+fn cuboid(q: &BoxQuery) -> Answer {
+    let (lo, hi) = (q.aabb.min(), q.aabb.max());
+    let centre = (lo + hi) * 0.5;
+    let shape = Cuboid::new(vector((hi - lo) * 0.5));
+    let ray = Ray::new(vector(q.ray.origin() - centre), vector(q.ray.direction()));
+    answer(
+        shape.cast_local_ray_and_get_normal(&ray, reach(q.range), true),
         q.range,
     )
 }

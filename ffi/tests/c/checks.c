@@ -18,6 +18,14 @@ _Static_assert(sizeof(rh_vec3) == 12, "rh_vec3 is 12 bytes");
 _Static_assert(sizeof(rh_ray) == 24, "rh_ray is 24 bytes");
 _Static_assert(sizeof(rh_sphere) == 16, "rh_sphere is 16 bytes");
 _Static_assert(sizeof(rh_plane) == 16, "rh_plane is 16 bytes");
+_Static_assert(sizeof(rh_triangle) == 36, "rh_triangle is 36 bytes");
+_Static_assert(sizeof(rh_box) == 24, "rh_box is 24 bytes");
+_Static_assert(sizeof(rh_box) <= sizeof(rh_shape_data) &&
+                   sizeof(rh_triangle) <= sizeof(rh_shape_data),
+               "the new families fit in the payload");
+_Static_assert(RH_SHAPE_SPHERE == 1 && RH_SHAPE_PLANE == 2 && RH_SHAPE_TRIANGLE == 3 &&
+                   RH_SHAPE_BOX == 4,
+               "the tags");
 _Static_assert(sizeof(rh_shape_data) == 4 * RH_SHAPE_PAYLOAD_WORDS, "payload size");
 _Static_assert(sizeof(rh_shape) == 56, "rh_shape is 56 bytes");
 _Static_assert(offsetof(rh_shape, data) == 8, "payload at offset 8");
@@ -129,6 +137,32 @@ static rh_plane plane_of(float a, float b, float c, float d)
     return p;
 }
 
+static rh_vec3 vec_of(float x, float y, float z)
+{
+    rh_vec3 v;
+    v.x = x;
+    v.y = y;
+    v.z = z;
+    return v;
+}
+
+static rh_triangle triangle_of(rh_vec3 v0, rh_vec3 v1, rh_vec3 v2)
+{
+    rh_triangle tri;
+    tri.v0 = v0;
+    tri.v1 = v1;
+    tri.v2 = v2;
+    return tri;
+}
+
+static rh_box box_of(float x0, float y0, float z0, float x1, float y1, float z1)
+{
+    rh_box b;
+    b.min = vec_of(x0, y0, z0);
+    b.max = vec_of(x1, y1, z1);
+    return b;
+}
+
 /* Records as C programs write them: zero-filled, then the named member. */
 static rh_shape sphere_record(rh_sphere s)
 {
@@ -147,6 +181,32 @@ static rh_shape plane_record(rh_plane p, uint32_t flags)
     shape.flags = flags;
     shape.data.plane = p;
     return shape;
+}
+
+static rh_shape triangle_record(rh_triangle tri, uint32_t flags)
+{
+    rh_shape shape;
+    memset(&shape, 0, sizeof shape);
+    shape.tag = RH_SHAPE_TRIANGLE;
+    shape.flags = flags;
+    shape.data.triangle = tri;
+    return shape;
+}
+
+static rh_shape box_record(rh_box b)
+{
+    rh_shape shape;
+    memset(&shape, 0, sizeof shape);
+    shape.tag = RH_SHAPE_BOX;
+    shape.data.box = b;
+    return shape;
+}
+
+/* The triangle (0, 0, 10) (4, 0, 10) (0, 4, 10), its normal +z. */
+static rh_triangle screen(void)
+{
+    return triangle_of(vec_of(0.0f, 0.0f, 10.0f), vec_of(4.0f, 0.0f, 10.0f),
+                       vec_of(0.0f, 4.0f, 10.0f));
 }
 
 static rh_shape tagged(uint32_t tag, uint32_t flags)
@@ -217,6 +277,34 @@ static rh_status plane_intersect(rh_tally *t, const rh_plane *plane, uint32_t fl
     return s;
 }
 
+static rh_status triangle_intersect(rh_tally *t, const rh_triangle *tri, uint32_t flags,
+                                    const rh_ray *ray, float t_min, float t_max, rh_hit *out)
+{
+    rh_hit local = sentinel();
+    rh_status s = rh_triangle_intersect(tri, flags, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_triangle_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
+static rh_status box_intersect(rh_tally *t, const rh_box *b, const rh_ray *ray, float t_min,
+                               float t_max, rh_hit *out)
+{
+    rh_hit local = sentinel();
+    rh_status s = rh_box_intersect(b, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_box_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
 /* Every query function on one shape record, which must give `want`. */
 static void every_query(rh_tally *t, const rh_shape *shape, const rh_ray *ray, float t_min,
                         float t_max, rh_status want, const char *what)
@@ -229,6 +317,15 @@ static void every_query(rh_tally *t, const rh_shape *shape, const rh_ray *ray, f
     if (shape->tag == RH_SHAPE_PLANE) {
         STATUS(t, plane_intersect(t, &shape->data.plane, shape->flags, ray, t_min, t_max, NULL),
                want, what);
+    }
+    if (shape->tag == RH_SHAPE_TRIANGLE) {
+        STATUS(t,
+               triangle_intersect(t, &shape->data.triangle, shape->flags, ray, t_min, t_max,
+                                  NULL),
+               want, what);
+    }
+    if (shape->tag == RH_SHAPE_BOX && shape->flags == 0) {
+        STATUS(t, box_intersect(t, &shape->data.box, ray, t_min, t_max, NULL), want, what);
     }
 }
 
@@ -279,6 +376,15 @@ static void check_names(rh_tally *t)
         {RH_ERR_PLANE_OFFSET_NOT_FINITE, 66, "RH_ERR_PLANE_OFFSET_NOT_FINITE"},
         {RH_ERR_PLANE_OFFSET_TOO_FAR, 67, "RH_ERR_PLANE_OFFSET_TOO_FAR"},
         {RH_ERR_PLANE_NORMAL_SKEWED, 68, "RH_ERR_PLANE_NORMAL_SKEWED"},
+        {RH_ERR_TRIANGLE_VERTEX_NOT_FINITE, 80, "RH_ERR_TRIANGLE_VERTEX_NOT_FINITE"},
+        {RH_ERR_TRIANGLE_VERTEX_TOO_FAR, 81, "RH_ERR_TRIANGLE_VERTEX_TOO_FAR"},
+        {RH_ERR_TRIANGLE_REPEATED_VERTEX, 82, "RH_ERR_TRIANGLE_REPEATED_VERTEX"},
+        {RH_ERR_TRIANGLE_TOO_SMALL, 83, "RH_ERR_TRIANGLE_TOO_SMALL"},
+        {RH_ERR_TRIANGLE_COLLINEAR, 84, "RH_ERR_TRIANGLE_COLLINEAR"},
+        {RH_ERR_BOX_MIN_NOT_FINITE, 96, "RH_ERR_BOX_MIN_NOT_FINITE"},
+        {RH_ERR_BOX_MAX_NOT_FINITE, 97, "RH_ERR_BOX_MAX_NOT_FINITE"},
+        {RH_ERR_BOX_TOO_FAR, 98, "RH_ERR_BOX_TOO_FAR"},
+        {RH_ERR_BOX_INVERTED, 99, "RH_ERR_BOX_INVERTED"},
     };
     size_t known = 0;
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
@@ -301,8 +407,12 @@ static void check_families(rh_tally *t)
           "rh_family_available(RH_SHAPE_SPHERE) matches RH_TEST_FAMILIES");
     CHECK(t, rh_family_available(RH_SHAPE_PLANE) == has_family(RH_SHAPE_PLANE),
           "rh_family_available(RH_SHAPE_PLANE) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_SHAPE_TRIANGLE) == has_family(RH_SHAPE_TRIANGLE),
+          "rh_family_available(RH_SHAPE_TRIANGLE) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_SHAPE_BOX) == has_family(RH_SHAPE_BOX),
+          "rh_family_available(RH_SHAPE_BOX) matches RH_TEST_FAMILIES");
     CHECK(t, !rh_family_available(0), "rh_family_available(0)");
-    CHECK(t, !rh_family_available(3), "rh_family_available(3)");
+    CHECK(t, !rh_family_available(5), "rh_family_available(5)");
     CHECK(t, !rh_family_available(UINT32_MAX), "rh_family_available(UINT32_MAX)");
 }
 
@@ -371,6 +481,86 @@ static void check_exact_answers(rh_tally *t)
     STATUS(t, rh_any_hit(shapes, 1, &up, 0.0f, INFINITY), in_family(RH_SHAPE_PLANE, RH_MISS),
            "ground from below, one-sided: any hit");
 
+    /* A triangle seen from below, along +z: a back face at t = 10, culled
+     * when one-sided; its normal is the winding's, +z. */
+    rh_triangle tri = screen();
+    rh_ray below = ray_of(1.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    rh_status tri_ok = in_family(RH_SHAPE_TRIANGLE, RH_OK);
+    STATUS(t, triangle_intersect(t, &tri, 0, &below, 0.0f, INFINITY, &h), tri_ok, "triangle");
+    if (tri_ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == 1.0f && !h.entering && h.shape == 0,
+              "triangle: t = 10, normal +z, leaving");
+        CHECK(t, h.point.x == 1.0f && h.point.y == 1.0f && h.point.z == 10.0f,
+              "triangle: point (1, 1, 10)");
+    }
+    STATUS(t, triangle_intersect(t, &tri, RH_FLAG_ONE_SIDED, &below, 0.0f, INFINITY, NULL),
+           in_family(RH_SHAPE_TRIANGLE, RH_MISS), "triangle from behind, one-sided: culled");
+    rh_ray above = ray_of(1.0f, 1.0f, 20.0f, 0.0f, 0.0f, -1.0f);
+    STATUS(t, triangle_intersect(t, &tri, RH_FLAG_ONE_SIDED, &above, 0.0f, INFINITY, &h),
+           tri_ok, "triangle from the front, one-sided");
+    if (tri_ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.entering, "triangle from the front: t = 10, entering");
+    }
+    rh_ray beside = ray_of(3.0f, 3.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, triangle_intersect(t, &tri, 0, &beside, 0.0f, INFINITY, NULL),
+           in_family(RH_SHAPE_TRIANGLE, RH_MISS), "past the triangle's long edge");
+    /* The square (0, 0)-(4, 4) at z = 10 as two triangles sharing the
+     * diagonal: a ray exactly through a point of the diagonal inside the
+     * square hits exactly one of them. */
+    if (has_family(RH_SHAPE_TRIANGLE)) {
+        rh_shape square[2];
+        square[0] = triangle_record(tri, 0);
+        square[1] = triangle_record(triangle_of(vec_of(4.0f, 0.0f, 10.0f),
+                                                vec_of(4.0f, 4.0f, 10.0f),
+                                                vec_of(0.0f, 4.0f, 10.0f)),
+                                    0);
+        static const float through[4][2] = {
+            {2.0f, 2.0f}, {1.0f, 3.0f}, {3.0f, 1.0f}, {0.25f, 3.75f}};
+        for (size_t i = 0; i < 4; i++) {
+            rh_ray r = ray_of(through[i][0], through[i][1], 0.0f, 0.0f, 0.0f, 1.0f);
+            int hits = (rh_any_hit(&square[0], 1, &r, 0.0f, INFINITY) == RH_OK) +
+                       (rh_any_hit(&square[1], 1, &r, 0.0f, INFINITY) == RH_OK);
+            CHECK(t, hits == 1, "a ray through the shared diagonal hits exactly one triangle");
+            STATUS(t, intersect(t, square, 2, &r, 0.0f, INFINITY, &h), RH_OK,
+                   "the square through its diagonal");
+            CHECK(t, h.t == 10.0f, "the square through its diagonal: t = 10");
+        }
+    }
+
+    /* A box ahead: the face z = 4, then from inside the exit face. */
+    rh_box crate = box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f);
+    rh_status box_ok = in_family(RH_SHAPE_BOX, RH_OK);
+    STATUS(t, box_intersect(t, &crate, &ahead, 0.0f, INFINITY, &h), box_ok, "box ahead");
+    if (box_ok == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == -1.0f && h.entering && h.shape == 0,
+              "box ahead: t = 4, normal -z, entering");
+    }
+    rh_ray in_box = ray_of(0.0f, 0.0f, 5.0f, 1.0f, 0.0f, 0.0f);
+    STATUS(t, box_intersect(t, &crate, &in_box, 0.0f, INFINITY, &h), box_ok, "box from inside");
+    if (box_ok == RH_OK) {
+        CHECK(t, h.t == 1.0f && h.normal.x == 1.0f && h.normal.y == 0.0f &&
+                     h.normal.z == 0.0f && !h.entering,
+              "box from inside: t = 1, normal +x, leaving");
+    }
+    /* Along an edge (in two faces' planes) and through a corner: hits. */
+    rh_ray edge = ray_of(1.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, box_intersect(t, &crate, &edge, 0.0f, INFINITY, &h), box_ok, "box along an edge");
+    if (box_ok == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.entering, "box along an edge: t = 4");
+    }
+    rh_ray corner = ray_of(2.0f, 2.0f, 3.0f, -1.0f, -1.0f, 1.0f);
+    STATUS(t, box_intersect(t, &crate, &corner, 0.0f, INFINITY, NULL), box_ok,
+           "box through a corner");
+    rh_ray off = ray_of(1.5f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, box_intersect(t, &crate, &off, 0.0f, INFINITY, NULL),
+           in_family(RH_SHAPE_BOX, RH_MISS), "beside the box");
+    shapes[0] = box_record(crate);
+    STATUS(t, rh_any_hit(shapes, 1, &off, 0.0f, INFINITY), in_family(RH_SHAPE_BOX, RH_MISS),
+           "beside the box: any hit");
+    STATUS(t, rh_any_hit(shapes, 1, &edge, 0.0f, INFINITY), box_ok, "box along an edge: any hit");
+
     /* An empty array is a miss, with or without a pointer. */
     STATUS(t, intersect(t, NULL, 0, &ahead, 0.0f, INFINITY, NULL), RH_MISS, "no shapes, NULL");
     STATUS(t, intersect(t, shapes, 0, &ahead, 0.0f, INFINITY, NULL), RH_MISS, "no shapes");
@@ -401,6 +591,16 @@ static void check_exact_answers(rh_tally *t)
     garbage.data.sphere = ball;
     STATUS(t, rh_shape_check(&garbage), in_family(RH_SHAPE_SPHERE, RH_OK),
            "sphere in a record of 0xFF bytes");
+    memset(&garbage, 0xFF, sizeof garbage);
+    garbage.tag = RH_SHAPE_BOX;
+    garbage.flags = 0;
+    garbage.data.box = crate;
+    STATUS(t, rh_shape_check(&garbage), box_ok, "box in a record of 0xFF bytes");
+    memset(&garbage, 0xFF, sizeof garbage);
+    garbage.tag = RH_SHAPE_TRIANGLE;
+    garbage.flags = RH_FLAG_ONE_SIDED;
+    garbage.data.triangle = tri;
+    STATUS(t, rh_shape_check(&garbage), tri_ok, "triangle in a record of 0xFF bytes");
 }
 
 /* Bytes for misaligned pointers to records holding valid data, so that a
@@ -423,6 +623,8 @@ static void check_pointers(rh_tally *t)
     rh_ray ray = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
     rh_sphere ball = sphere_of(0.0f, 0.0f, 10.0f, 2.0f);
     rh_plane wall = plane_of(0.0f, 0.0f, -1.0f, 10.0f);
+    rh_triangle tri = screen();
+    rh_box crate = box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f);
     rh_shape shape = sphere_record(ball);
     rh_hit h = sentinel();
     unsigned char out_bytes[sizeof(rh_hit) + 8];
@@ -452,6 +654,18 @@ static void check_pointers(rh_tally *t)
            "rh_plane_intersect(ray NULL)");
     STATUS(t, rh_plane_intersect(&wall, 0, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
            "rh_plane_intersect(out_hit NULL)");
+    STATUS(t, triangle_intersect(t, NULL, 0, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_triangle_intersect(triangle NULL)");
+    STATUS(t, triangle_intersect(t, &tri, 0, NULL, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_triangle_intersect(ray NULL)");
+    STATUS(t, rh_triangle_intersect(&tri, 0, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_triangle_intersect(out_hit NULL)");
+    STATUS(t, box_intersect(t, NULL, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_box_intersect(box NULL)");
+    STATUS(t, box_intersect(t, &crate, NULL, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_box_intersect(ray NULL)");
+    STATUS(t, rh_box_intersect(&crate, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_box_intersect(out_hit NULL)");
     STATUS(t, rh_shape_check(NULL), RH_ERR_NULL_POINTER, "rh_shape_check(NULL)");
 
     /* Misaligned, each pointer of each function. */
@@ -477,6 +691,19 @@ static void check_pointers(rh_tally *t)
            RH_ERR_MISALIGNED, "rh_plane_intersect(ray misaligned)");
     STATUS(t, rh_plane_intersect(&wall, 0, &ray, 0.0f, inf, misaligned_out), RH_ERR_MISALIGNED,
            "rh_plane_intersect(out_hit misaligned)");
+    STATUS(t,
+           triangle_intersect(t, misaligned_copy(&tri, sizeof tri), 0, &ray, 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "rh_triangle_intersect(triangle misaligned)");
+    STATUS(t, triangle_intersect(t, &tri, 0, misaligned_copy(&ray, sizeof ray), 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "rh_triangle_intersect(ray misaligned)");
+    STATUS(t, rh_triangle_intersect(&tri, 0, &ray, 0.0f, inf, misaligned_out), RH_ERR_MISALIGNED,
+           "rh_triangle_intersect(out_hit misaligned)");
+    STATUS(t, box_intersect(t, misaligned_copy(&crate, sizeof crate), &ray, 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "rh_box_intersect(box misaligned)");
+    STATUS(t, box_intersect(t, &crate, misaligned_copy(&ray, sizeof ray), 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "rh_box_intersect(ray misaligned)");
+    STATUS(t, rh_box_intersect(&crate, &ray, 0.0f, inf, misaligned_out), RH_ERR_MISALIGNED,
+           "rh_box_intersect(out_hit misaligned)");
     STATUS(t, rh_shape_check(misaligned_copy(&shape, sizeof shape)), RH_ERR_MISALIGNED,
            "rh_shape_check(misaligned)");
     /* A misaligned array is refused even when empty (it is not NULL). */
@@ -495,6 +722,10 @@ static void check_pointers(rh_tally *t)
            RH_ERR_NULL_POINTER, "out_hit NULL before the count and the range");
     STATUS(t, rh_sphere_intersect(&ball, NULL, NAN, inf, &h), RH_ERR_NULL_POINTER,
            "ray NULL before the range");
+    STATUS(t, rh_triangle_intersect(&tri, 2, NULL, NAN, inf, &h), RH_ERR_NULL_POINTER,
+           "triangle: ray NULL before the range and the flags");
+    STATUS(t, rh_box_intersect(&crate, &ray, NAN, inf, misaligned_out), RH_ERR_MISALIGNED,
+           "box: out_hit misaligned before the range");
     CHECK(t, untouched(&h), "no write after RH_ERR_NULL_POINTER");
 }
 
@@ -560,12 +791,22 @@ static void check_ranges(rh_tally *t)
     rh_ray ray = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
     rh_shape ball = sphere_record(sphere_of(0.0f, 0.0f, 10.0f, 2.0f));
     rh_shape wall = plane_record(plane_of(0.0f, 0.0f, -1.0f, 10.0f), RH_FLAG_ONE_SIDED);
+    /* Both ahead within (-1, 100): a triangle faced from the front, a box. */
+    rh_shape tri = triangle_record(triangle_of(vec_of(-1.0f, -1.0f, 10.0f),
+                                               vec_of(0.0f, 1.0f, 10.0f),
+                                               vec_of(1.0f, -1.0f, 10.0f)),
+                                   RH_FLAG_ONE_SIDED);
+    rh_shape crate = box_record(box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f));
     for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++) {
         rh_status want = ranges[i].want;
         every_query(t, &ball, &ray, ranges[i].t_min, ranges[i].t_max,
                     want == RH_OK ? in_family(RH_SHAPE_SPHERE, RH_OK) : want, ranges[i].what);
         every_query(t, &wall, &ray, ranges[i].t_min, ranges[i].t_max,
                     want == RH_OK ? in_family(RH_SHAPE_PLANE, RH_OK) : want, ranges[i].what);
+        every_query(t, &tri, &ray, ranges[i].t_min, ranges[i].t_max,
+                    want == RH_OK ? in_family(RH_SHAPE_TRIANGLE, RH_OK) : want, ranges[i].what);
+        every_query(t, &crate, &ray, ranges[i].t_min, ranges[i].t_max,
+                    want == RH_OK ? in_family(RH_SHAPE_BOX, RH_OK) : want, ranges[i].what);
     }
 }
 
@@ -613,26 +854,45 @@ static void check_rays(rh_tally *t)
     rh_shape ball = sphere_record(sphere_of(0.0f, 0.0f, 10.0f, 2.0f));
     rh_shape wall = plane_record(plane_of(0.0f, 0.0f, -1.0f, 10.0f), 0);
     rh_shape bad = sphere_record(sphere_of(0.0f, 0.0f, 10.0f, -1.0f));
+    rh_shape tri = triangle_record(triangle_of(vec_of(-1.0f, -1.0f, 10.0f),
+                                               vec_of(1.0f, -1.0f, 10.0f),
+                                               vec_of(0.0f, 1.0f, 10.0f)),
+                                   0);
+    rh_shape crate = box_record(box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f));
+    rh_shape bad_tri = triangle_record(triangle_of(vec_of(0.0f, 0.0f, 1.0f),
+                                                   vec_of(0.0f, 0.0f, 1.0f),
+                                                   vec_of(0.0f, 1.0f, 1.0f)),
+                                       0);
+    rh_shape bad_box = box_record(box_of(1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f));
     for (size_t i = 0; i < 13; i++) {
         rh_status want = wants[i];
         every_query(t, &ball, &rays[i], 0.0f, INFINITY,
                     want == RH_OK ? in_family(RH_SHAPE_SPHERE, RH_OK) : want, whats[i]);
         every_query(t, &wall, &rays[i], 0.0f, INFINITY,
                     want == RH_OK ? in_family(RH_SHAPE_PLANE, RH_OK) : want, whats[i]);
+        every_query(t, &tri, &rays[i], 0.0f, INFINITY,
+                    want == RH_OK ? in_family(RH_SHAPE_TRIANGLE, RH_OK) : want, whats[i]);
+        every_query(t, &crate, &rays[i], 0.0f, INFINITY,
+                    want == RH_OK ? in_family(RH_SHAPE_BOX, RH_OK) : want, whats[i]);
         /* The ray is refused before the shapes. */
         if (want != RH_OK) {
             every_query(t, &bad, &rays[i], 0.0f, INFINITY, want, whats[i]);
+            every_query(t, &bad_tri, &rays[i], 0.0f, INFINITY, want, whats[i]);
+            every_query(t, &bad_box, &rays[i], 0.0f, INFINITY, want, whats[i]);
         }
     }
 }
 
 static void check_records(rh_tally *t)
 {
-    const uint32_t S = RH_SHAPE_SPHERE, P = RH_SHAPE_PLANE;
+    const uint32_t S = RH_SHAPE_SPHERE, P = RH_SHAPE_PLANE, T = RH_SHAPE_TRIANGLE,
+                   B = RH_SHAPE_BOX;
 
     /* Tags, then the family, then flags, then the parameters. */
     bad_record(t, tagged(0, 0), RH_ERR_UNKNOWN_TAG, "tag 0 (a zero-filled record)");
-    bad_record(t, tagged(3, 0), RH_ERR_UNKNOWN_TAG, "tag 3");
+    bad_record(t, tagged(5, 0), RH_ERR_UNKNOWN_TAG, "tag 5");
+    bad_record(t, tagged(RH_SHAPE_BOX + 1, RH_FLAG_ONE_SIDED), RH_ERR_UNKNOWN_TAG,
+               "tag after the last family");
     bad_record(t, tagged(UINT32_MAX, 0), RH_ERR_UNKNOWN_TAG, "tag UINT32_MAX");
     bad_record(t, tagged(7, 0xFF), RH_ERR_UNKNOWN_TAG, "unknown tag before flags");
     bad_record(t, tagged(S, RH_FLAG_ONE_SIDED), in_family(S, RH_ERR_BAD_FLAGS),
@@ -649,6 +909,25 @@ static void check_records(rh_tally *t)
                "plane flag 31");
     bad_record(t, plane_record(plane_of(0.0f, 0.0f, 0.0f, 1.0f), 2),
                in_family(P, RH_ERR_BAD_FLAGS), "plane flags before normal");
+    rh_triangle tri = screen();
+    bad_record(t, triangle_record(tri, 2), in_family(T, RH_ERR_BAD_FLAGS), "triangle flag 2");
+    bad_record(t, triangle_record(tri, RH_FLAG_ONE_SIDED | 8), in_family(T, RH_ERR_BAD_FLAGS),
+               "triangle flags 9");
+    bad_record(t, triangle_record(tri, 0x80000000u), in_family(T, RH_ERR_BAD_FLAGS),
+               "triangle flag 31");
+    rh_triangle degenerate = triangle_of(vec_of(NAN, 0.0f, 0.0f), vec_of(NAN, 0.0f, 0.0f),
+                                         vec_of(NAN, 0.0f, 0.0f));
+    bad_record(t, triangle_record(degenerate, 4), in_family(T, RH_ERR_BAD_FLAGS),
+               "triangle flags before vertices");
+    rh_box crate = box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f);
+    rh_shape flagged_box = box_record(crate);
+    flagged_box.flags = RH_FLAG_ONE_SIDED;
+    bad_record(t, flagged_box, in_family(B, RH_ERR_BAD_FLAGS), "one-sided box");
+    flagged_box.flags = 2;
+    bad_record(t, flagged_box, in_family(B, RH_ERR_BAD_FLAGS), "box flag 2");
+    flagged_box = box_record(box_of(NAN, 0.0f, 0.0f, -1.0f, 0.0f, 0.0f));
+    flagged_box.flags = RH_FLAG_ONE_SIDED;
+    bad_record(t, flagged_box, in_family(B, RH_ERR_BAD_FLAGS), "box flags before corners");
 
     /* Spheres: every SphereError. */
     static const struct {
@@ -719,6 +998,93 @@ static void check_records(rh_tally *t)
         }
     }
 
+    /* Triangles: every TriangleError, vertex by vertex in order. */
+    static const struct {
+        float v[3][3];
+        rh_status want;
+        const char *what;
+    } triangles[] = {
+        {{{NAN, 0, 0}, {1, 0, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_VERTEX_NOT_FINITE, "v0 x NaN"},
+        {{{0, 0, 0}, {1, INFINITY, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_VERTEX_NOT_FINITE, "v1 y inf"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, -INFINITY}}, RH_ERR_TRIANGLE_VERTEX_NOT_FINITE,
+         "v2 z -inf"},
+        {{{0, 0, PAST_MAX_COORD}, {1, 0, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+         "v0 z 2^41"},
+        {{{0, 0, 0}, {-PAST_MAX_COORD, 0, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+         "v1 x -2^41"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, PAST_MAX_COORD, 0}}, RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+         "v2 y 2^41"},
+        {{{0, 0, PAST_MAX_COORD}, {NAN, 0, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_VERTEX_TOO_FAR,
+         "v0 too far before v1 NaN"},
+        {{{NAN, 0, 0}, {0, 0, 0}, {0, 0, 0}}, RH_ERR_TRIANGLE_VERTEX_NOT_FINITE,
+         "vertices before repetition"},
+        {{{0, 0, 0}, {0, 0, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_REPEATED_VERTEX, "v0 = v1"},
+        {{{0, 0, 0}, {1, 0, 0}, {1, 0, 0}}, RH_ERR_TRIANGLE_REPEATED_VERTEX, "v1 = v2"},
+        {{{0, 1, 0}, {1, 0, 0}, {0, 1, 0}}, RH_ERR_TRIANGLE_REPEATED_VERTEX, "v2 = v0"},
+        {{{-0.0f, 0, 0}, {0, 0, 0}, {1, 1, 1}}, RH_ERR_TRIANGLE_REPEATED_VERTEX, "-0 = 0"},
+        {{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, RH_ERR_TRIANGLE_COLLINEAR, "collinear"},
+        {{{0, 0, 0}, {1, 0, 0}, {2, 1e-7f, 0}}, RH_ERR_TRIANGLE_COLLINEAR, "nearly collinear"},
+        {{{0, 0, 0}, {1, 0, 0}, {0.5f, 1e-3f, 0}}, RH_OK, "thin, not collinear"},
+        {{{-MAX_COORD, 0, 0}, {MAX_COORD, 0, 0}, {0, MAX_COORD, MAX_COORD}}, RH_OK,
+         "vertices at 2^40"},
+        {{{0, 0, 0}, {1e-30f, 0, 0}, {0, 1e-30f, 0}}, RH_ERR_TRIANGLE_TOO_SMALL, "edges 1e-30"},
+        {{{1, 1, 1}, {1, 1, 1.0000001f}, {1, 1.0000001f, 1}}, RH_OK, "edges of 1 ulp at 1"},
+        {{{0, 0, 0}, {1.0f / PAST_MAX_COORD, 0, 0}, {0, 1.0f / PAST_MAX_COORD, 0}},
+         RH_ERR_TRIANGLE_TOO_SMALL, "edges 2^-41"},
+        {{{0, 0, 0}, {1e-30f, 0, 0}, {2e-30f, 0, 0}}, RH_ERR_TRIANGLE_TOO_SMALL,
+         "too small before collinear"},
+        {{{0, 0, 0}, {1.0f / MAX_COORD, 0, 0}, {0, 1.0f / MAX_COORD, 0}}, RH_OK, "edges 2^-40"},
+    };
+    for (size_t i = 0; i < sizeof triangles / sizeof triangles[0]; i++) {
+        const float(*v)[3] = triangles[i].v;
+        rh_triangle x = triangle_of(vec_of(v[0][0], v[0][1], v[0][2]),
+                                    vec_of(v[1][0], v[1][1], v[1][2]),
+                                    vec_of(v[2][0], v[2][1], v[2][2]));
+        rh_status want = in_family(T, triangles[i].want);
+        for (uint32_t flags = 0; flags <= RH_FLAG_ONE_SIDED; flags++) {
+            if (want == RH_OK) {
+                rh_shape shape = triangle_record(x, flags);
+                STATUS(t, rh_shape_check(&shape), RH_OK, triangles[i].what);
+            } else {
+                bad_record(t, triangle_record(x, flags), want, triangles[i].what);
+            }
+        }
+    }
+
+    /* Boxes: every AabbError, in the order min, max, range, inversion. */
+    static const struct {
+        float lo[3], hi[3];
+        rh_status want;
+        const char *what;
+    } boxes[] = {
+        {{NAN, 0, 0}, {1, 1, 1}, RH_ERR_BOX_MIN_NOT_FINITE, "min x NaN"},
+        {{0, 0, -INFINITY}, {1, 1, 1}, RH_ERR_BOX_MIN_NOT_FINITE, "min z -inf"},
+        {{NAN, 0, 0}, {NAN, 1, 1}, RH_ERR_BOX_MIN_NOT_FINITE, "min before max"},
+        {{0, 0, 0}, {1, INFINITY, 1}, RH_ERR_BOX_MAX_NOT_FINITE, "max y inf"},
+        {{PAST_MAX_COORD, 0, 0}, {1, NAN, 1}, RH_ERR_BOX_MAX_NOT_FINITE,
+         "max not finite before min too far"},
+        {{-PAST_MAX_COORD, 0, 0}, {1, 1, 1}, RH_ERR_BOX_TOO_FAR, "min x -2^41"},
+        {{0, 0, 0}, {1, 1, PAST_MAX_COORD}, RH_ERR_BOX_TOO_FAR, "max z 2^41"},
+        {{0, PAST_MAX_COORD, 0}, {1, 1, 1}, RH_ERR_BOX_TOO_FAR, "too far before inverted"},
+        {{1, 0, 0}, {0, 1, 1}, RH_ERR_BOX_INVERTED, "min x > max x"},
+        {{0, 0, 2}, {1, 1, 1}, RH_ERR_BOX_INVERTED, "min z > max z"},
+        {{0, 0, 0}, {1, 1, 1}, RH_OK, "unit box"},
+        {{0, 0, 2}, {1, 1, 2}, RH_OK, "flat box"},
+        {{1, 1, 1}, {1, 1, 1}, RH_OK, "a point"},
+        {{-MAX_COORD, -MAX_COORD, -MAX_COORD}, {MAX_COORD, MAX_COORD, MAX_COORD}, RH_OK,
+         "corners at 2^40"},
+    };
+    for (size_t i = 0; i < sizeof boxes / sizeof boxes[0]; i++) {
+        rh_shape shape = box_record(box_of(boxes[i].lo[0], boxes[i].lo[1], boxes[i].lo[2],
+                                           boxes[i].hi[0], boxes[i].hi[1], boxes[i].hi[2]));
+        rh_status want = in_family(B, boxes[i].want);
+        if (want == RH_OK) {
+            STATUS(t, rh_shape_check(&shape), RH_OK, boxes[i].what);
+        } else {
+            bad_record(t, shape, want, boxes[i].what);
+        }
+    }
+
     /* In an array, the first bad record in index order decides, whatever
      * the ray hits first, and rh_any_hit validates past its first hit. */
     rh_ray ray = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
@@ -743,6 +1109,32 @@ static void check_records(rh_tally *t)
     STATUS(t, rh_any_hit(scene, 3, &ray, 0.0f, INFINITY),
            has_family(S) ? in_family(P, RH_ERR_PLANE_NORMAL_ZERO) : RH_ERR_NOT_COMPILED_IN,
            "rh_any_hit: bad plane after a hit");
+    scene[2] = triangle_record(triangle_of(vec_of(0, 0, 0), vec_of(1, 1, 1), vec_of(2, 2, 2)), 0);
+    STATUS(t, intersect(t, scene, 3, &ray, 0.0f, INFINITY, NULL),
+           has_family(S) ? in_family(T, RH_ERR_TRIANGLE_COLLINEAR) : RH_ERR_NOT_COMPILED_IN,
+           "bad triangle after the hit");
+    STATUS(t, rh_any_hit(scene, 3, &ray, 0.0f, INFINITY),
+           has_family(S) ? in_family(T, RH_ERR_TRIANGLE_COLLINEAR) : RH_ERR_NOT_COMPILED_IN,
+           "rh_any_hit: bad triangle after a hit");
+    scene[2] = box_record(box_of(0, 0, 0, 1, -1, 1));
+    STATUS(t, intersect(t, scene, 3, &ray, 0.0f, INFINITY, NULL),
+           has_family(S) ? in_family(B, RH_ERR_BOX_INVERTED) : RH_ERR_NOT_COMPILED_IN,
+           "bad box after the hit");
+    STATUS(t, rh_any_hit(scene, 3, &ray, 0.0f, INFINITY),
+           has_family(S) ? in_family(B, RH_ERR_BOX_INVERTED) : RH_ERR_NOT_COMPILED_IN,
+           "rh_any_hit: bad box after a hit");
+    /* A bad record after a triangle or box is hit, and a triangle or box
+     * before a bad sphere. */
+    scene[0] = box_record(crate);
+    scene[1] = triangle_record(tri, 0);
+    scene[2] = sphere_record(sphere_of(0.0f, 0.0f, 100.0f, 0.0f));
+    rh_status first = !has_family(B) ? RH_ERR_NOT_COMPILED_IN
+                      : !has_family(T) ? RH_ERR_NOT_COMPILED_IN
+                                       : in_family(S, RH_ERR_SPHERE_RADIUS_NOT_POSITIVE);
+    STATUS(t, intersect(t, scene, 3, &ray, 0.0f, INFINITY, NULL), first,
+           "box, triangle, bad sphere");
+    STATUS(t, rh_any_hit(scene, 3, &ray, 0.0f, INFINITY), first,
+           "rh_any_hit: box, triangle, bad sphere");
 }
 
 void rh_check_statuses(rh_tally *t)
@@ -839,6 +1231,13 @@ void rh_check_vectors(rh_tally *t)
             if (vector_scene[i].tag == RH_SHAPE_SPHERE) {
                 got = sphere_intersect(t, &vector_scene[i].data.sphere, &ray, t_min, t_max, &h);
                 compare(t, c, "rh_sphere_intersect", got, &h, single, want);
+            } else if (vector_scene[i].tag == RH_SHAPE_TRIANGLE) {
+                got = triangle_intersect(t, &vector_scene[i].data.triangle,
+                                         vector_scene[i].flags, &ray, t_min, t_max, &h);
+                compare(t, c, "rh_triangle_intersect", got, &h, single, want);
+            } else if (vector_scene[i].tag == RH_SHAPE_BOX) {
+                got = box_intersect(t, &vector_scene[i].data.box, &ray, t_min, t_max, &h);
+                compare(t, c, "rh_box_intersect", got, &h, single, want);
             } else {
                 got = plane_intersect(t, &vector_scene[i].data.plane, vector_scene[i].flags, &ray, t_min, t_max,
                                       &h);

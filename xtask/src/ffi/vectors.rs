@@ -10,11 +10,13 @@
 use std::fmt::Write as _;
 
 use rayhit::glam::Vec3;
-use rayhit::{Hit, Interval, Plane, Ray, Sphere, Surface};
+use rayhit::{Aabb, Hit, Interval, Plane, Ray, Sphere, Surface, Triangle};
 
 /// The C API's tags (`RH_SHAPE_*` in `ffi/include/rayhit.h`).
 const TAG_SPHERE: u32 = 1;
 const TAG_PLANE: u32 = 2;
+const TAG_TRIANGLE: u32 = 3;
+const TAG_BOX: u32 = 4;
 /// `RH_FLAG_ONE_SIDED`.
 const FLAG_ONE_SIDED: u32 = 1;
 /// `RH_SHAPE_PAYLOAD_WORDS`.
@@ -33,6 +35,14 @@ enum Shape {
         coefficients: [f32; 4],
         one_sided: bool,
     },
+    Triangle {
+        vertices: [[f32; 3]; 3],
+        one_sided: bool,
+    },
+    Box {
+        min: [f32; 3],
+        max: [f32; 3],
+    },
 }
 
 impl Shape {
@@ -45,6 +55,17 @@ impl Shape {
             coefficients,
             one_sided,
         }
+    }
+
+    fn triangle(vertices: [[f32; 3]; 3], one_sided: bool) -> Shape {
+        Shape::Triangle {
+            vertices,
+            one_sided,
+        }
+    }
+
+    fn aabb(min: [f32; 3], max: [f32; 3]) -> Shape {
+        Shape::Box { min, max }
     }
 
     /// (tag, flags, payload words) of the C record.
@@ -66,6 +87,22 @@ impl Shape {
                 }
                 (TAG_PLANE, if one_sided { FLAG_ONE_SIDED } else { 0 }, words)
             }
+            Shape::Triangle {
+                vertices,
+                one_sided,
+            } => {
+                for (w, x) in words.iter_mut().zip(vertices.as_flattened()) {
+                    *w = x.to_bits();
+                }
+                let flags = if one_sided { FLAG_ONE_SIDED } else { 0 };
+                (TAG_TRIANGLE, flags, words)
+            }
+            Shape::Box { min, max } => {
+                for (w, x) in words.iter_mut().zip(min.iter().chain(&max)) {
+                    *w = x.to_bits();
+                }
+                (TAG_BOX, 0, words)
+            }
         }
     }
 
@@ -84,6 +121,22 @@ impl Shape {
                     .map_err(|e| format!("test plane {:?}: {e}", [a, b, c, d]))?;
                 Box::new(if one_sided { plane.one_sided() } else { plane })
             }
+            Shape::Triangle {
+                vertices: [v0, v1, v2],
+                one_sided,
+            } => {
+                let triangle = Triangle::new(v0.into(), v1.into(), v2.into())
+                    .map_err(|e| format!("test triangle {:?}: {e}", [v0, v1, v2]))?;
+                Box::new(if one_sided {
+                    triangle.one_sided()
+                } else {
+                    triangle
+                })
+            }
+            Shape::Box { min, max } => Box::new(
+                Aabb::new(min.into(), max.into())
+                    .map_err(|e| format!("test box {min:?} {max:?}: {e}"))?,
+            ),
         })
     }
 
@@ -104,8 +157,96 @@ impl Shape {
                 let foot = origin - n * ((n.dot(origin) + d) / n.dot(n));
                 foot + rng.cube() * (1.0 + origin.length())
             }
+            Shape::Triangle { vertices, .. } => {
+                if rng.below(3) == 0 {
+                    // Exactly a vertex or an edge's midpoint (exact for the
+                    // scenes' dyadic vertices): where triangles meet.
+                    self.corner(rng)
+                } else {
+                    // Barycentrics in [-0.1, 1.1]: mostly inside, some just
+                    // outside an edge.
+                    let (u, v) = (1.2 * rng.unit() - 0.1, 1.2 * rng.unit() - 0.1);
+                    let [a, b, c] = vertices.map(Vec3::from);
+                    a + (b - a) * u + (c - a) * v
+                }
+            }
+            Shape::Box { min, max } => {
+                if rng.below(3) == 0 {
+                    self.corner(rng)
+                } else {
+                    let (lo, hi) = (Vec3::from(min), Vec3::from(max));
+                    let (centre, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+                    centre + rng.cube() * (half * 1.2 + Vec3::splat(1e-3))
+                }
+            }
         }
     }
+
+    /// An exact point where faces meet: for a triangle a vertex or an edge's
+    /// midpoint, for a box a corner or an edge's midpoint; any other shape
+    /// gives its `target` from the origin.
+    fn corner(&self, rng: &mut Rng) -> Vec3 {
+        match *self {
+            Shape::Triangle { vertices, .. } => {
+                let i = rng.below(3);
+                let a = Vec3::from(vertices[i]);
+                if rng.below(2) == 0 {
+                    a
+                } else {
+                    (a + Vec3::from(vertices[(i + 1) % 3])) * 0.5
+                }
+            }
+            Shape::Box { min, max } => {
+                let mut p = [0.0; 3];
+                for (axis, x) in p.iter_mut().enumerate() {
+                    *x = if rng.below(2) == 0 {
+                        min[axis]
+                    } else {
+                        max[axis]
+                    };
+                }
+                if rng.below(2) == 0 {
+                    // The midpoint of the edge along one axis.
+                    let axis = rng.below(3);
+                    p[axis] = 0.5 * (min[axis] + max[axis]);
+                }
+                Vec3::from(p)
+            }
+            _ => self.target(Vec3::ZERO, rng),
+        }
+    }
+}
+
+/// The twelve triangles of the closed, consistently wound surface of the box
+/// (lo, hi), wound counter-clockwise seen from outside: each face split
+/// along a diagonal, so rays through the face's centre cross a shared edge.
+fn cube_mesh(lo: [f32; 3], hi: [f32; 3]) -> Vec<Shape> {
+    let corner = |i: usize| {
+        [
+            if i & 1 == 0 { lo[0] } else { hi[0] },
+            if i & 2 == 0 { lo[1] } else { hi[1] },
+            if i & 4 == 0 { lo[2] } else { hi[2] },
+        ]
+    };
+    // Each face's corners counter-clockwise from outside (by the bits of
+    // x, y, z).
+    const FACES: [[usize; 4]; 6] = [
+        [0, 4, 6, 2], // x = lo
+        [1, 3, 7, 5], // x = hi
+        [0, 1, 5, 4], // y = lo
+        [2, 6, 7, 3], // y = hi
+        [0, 2, 3, 1], // z = lo
+        [4, 5, 7, 6], // z = hi
+    ];
+    FACES
+        .iter()
+        .flat_map(|&[a, b, c, d]| {
+            [
+                Shape::triangle([corner(a), corner(b), corner(c)], false),
+                Shape::triangle([corner(a), corner(c), corner(d)], false),
+            ]
+        })
+        .collect()
 }
 
 /// One query: a ray and a range over one scene.
@@ -167,7 +308,8 @@ impl Rng {
 /// The scenes: a room at unit scale (spheres, a two-sided floor and
 /// one-sided walls with unnormalised coefficients), far and tiny spheres
 /// with a huge ground sphere, exact ties between shapes, spheres alone at
-/// many scales, and a scene of exactly `RH_MAX_SHAPES` shapes.
+/// many scales, a scene of exactly `RH_MAX_SHAPES` shapes, closed triangle
+/// meshes, boxes, and every family together.
 fn scenes(rng: &mut Rng) -> Vec<Scene> {
     let room = Scene {
         name: "room",
@@ -245,7 +387,80 @@ fn scenes(rng: &mut Rng) -> Vec<Scene> {
         rays: 40,
         singles: false,
     };
-    vec![room, far, ties, balls, crowd]
+    // Closed meshes: a cube of twelve triangles and a tetrahedron whose
+    // apex projects inside its base, both wound outward; rays aimed exactly
+    // at their shared edges and vertices (`query`); one-sided and tilted
+    // triangles beside them.
+    let mut mesh_shapes = cube_mesh([-2.0, -2.0, 8.0], [2.0, 2.0, 12.0]);
+    mesh_shapes.extend([
+        Shape::triangle([[4.0, 0.0, 6.0], [4.0, 4.0, 6.0], [8.0, 0.0, 6.0]], false),
+        Shape::triangle([[4.0, 0.0, 6.0], [8.0, 0.0, 6.0], [5.0, 1.0, 10.0]], false),
+        Shape::triangle([[8.0, 0.0, 6.0], [4.0, 4.0, 6.0], [5.0, 1.0, 10.0]], false),
+        Shape::triangle([[4.0, 4.0, 6.0], [4.0, 0.0, 6.0], [5.0, 1.0, 10.0]], false),
+        Shape::triangle(
+            [[-6.0, -3.0, 5.0], [-3.0, -3.0, 5.0], [-6.0, 3.0, 7.0]],
+            true,
+        ),
+        Shape::triangle(
+            [[-5.0, 4.0, 20.0], [5.0, 4.5, 21.0], [0.0, -4.0, 19.0]],
+            true,
+        ),
+        Shape::triangle(
+            [[1.0e-3, 0.0, 3.0], [2.0e-3, 0.0, 3.0], [0.0, 1.0e-3, 3.001]],
+            false,
+        ),
+    ]);
+    let mesh = Scene {
+        name: "mesh",
+        shapes: mesh_shapes,
+        origins: (Vec3::new(-6.0, -6.0, -4.0), Vec3::new(6.0, 6.0, 4.0)),
+        rays: 400,
+        singles: true,
+    };
+    // Boxes: solid, flat, far, tiny, and two that share a face; rays aimed
+    // exactly at corners and edges, along axes in their faces' planes, and
+    // from inside.
+    let boxes = Scene {
+        name: "boxes",
+        shapes: vec![
+            Shape::aabb([-1.0, -1.0, 4.0], [1.0, 1.0, 6.0]),
+            Shape::aabb([2.0, 0.0, 3.0], [3.0, 5.0, 4.0]),
+            Shape::aabb([-3.0, -1.0, 8.0], [-1.0, 1.0, 8.0]),
+            Shape::aabb([-100.0, -100.0, 50.0], [100.0, 100.0, 60.0]),
+            Shape::aabb([0.499, 0.499, 2.499], [0.501, 0.501, 2.501]),
+            Shape::aabb([-1.0, -1.0, 10.0], [0.0, 1.0, 11.0]),
+            Shape::aabb([0.0, -1.0, 10.0], [1.0, 1.0, 11.0]),
+            Shape::aabb([-4.0, 2.0, 5.0], [-2.0, 2.0, 7.0]),
+        ],
+        origins: (Vec3::new(-4.0, -4.0, -2.0), Vec3::new(4.0, 4.0, 2.0)),
+        rays: 400,
+        singles: true,
+    };
+    // Every family together, with an exact tie along +z from the origin at
+    // t = 8: a box face, a triangle, a plane and a sphere (the box, index 1,
+    // must win), and a one-sided triangle seen from behind.
+    let mixed = Scene {
+        name: "mixed",
+        shapes: vec![
+            Shape::triangle([[-1.0, -1.0, 9.0], [1.0, -1.0, 9.0], [0.0, 1.0, 9.0]], true),
+            Shape::aabb([-1.0, -1.0, 8.0], [1.0, 1.0, 9.0]),
+            Shape::triangle(
+                [[-1.0, -1.0, 8.0], [0.0, 1.0, 8.0], [1.0, -1.0, 8.0]],
+                false,
+            ),
+            Shape::plane([0.0, 0.0, -1.0, 8.0], false),
+            Shape::sphere([0.0, 0.0, 10.0], 2.0),
+            Shape::aabb([-5.0, -5.0, 30.0], [5.0, 5.0, 31.0]),
+            Shape::triangle(
+                [[3.0, 0.0, 12.0], [3.0, 3.0, 12.0], [6.0, 0.0, 14.0]],
+                false,
+            ),
+        ],
+        origins: (Vec3::new(-2.0, -2.0, -2.0), Vec3::new(2.0, 2.0, 2.0)),
+        rays: 200,
+        singles: true,
+    };
+    vec![room, far, ties, balls, crowd, mesh, boxes, mixed]
 }
 
 /// A query on `scene`: an origin in its box (or inside one of its spheres),
@@ -255,8 +470,16 @@ fn query(scene: &Scene, rng: &mut Rng) -> Query {
     let shapes = &scene.shapes;
     let mut origin = rng.in_box(scene.origins);
     if rng.below(8) == 0 {
-        if let Shape::Sphere { centre, radius } = shapes[rng.below(shapes.len())] {
-            origin = Vec3::from(centre) + rng.cube() * (0.5 * radius);
+        match shapes[rng.below(shapes.len())] {
+            Shape::Sphere { centre, radius } => {
+                origin = Vec3::from(centre) + rng.cube() * (0.5 * radius);
+            }
+            Shape::Box { min, max } => {
+                // Inside the box (on a face, for a flat one).
+                let (lo, hi) = (Vec3::from(min), Vec3::from(max));
+                origin = rng.in_box((lo, hi));
+            }
+            _ => {}
         }
     }
     let mut direction = match rng.below(10) {
@@ -288,8 +511,34 @@ fn query(scene: &Scene, rng: &mut Rng) -> Query {
             }
         }
     };
+    // Exactly through a point where faces meet: along an axis (so the
+    // line holds the point exactly, and for a box lies in its faces'
+    // planes) or, for a box, along a diagonal towards a corner.
+    if (scene.name == "mesh" || scene.name == "boxes") && rng.below(3) == 0 {
+        let point = shapes[rng.below(shapes.len())].corner(rng);
+        let mut direction = [0.0; 3];
+        direction[rng.below(3)] = if rng.below(2) == 0 { 1.0 } else { -1.0 };
+        let mut direction = Vec3::from(direction);
+        if scene.name == "boxes" && rng.below(2) == 0 {
+            direction = Vec3::new(
+                if rng.below(2) == 0 { 1.0 } else { -1.0 },
+                if rng.below(2) == 0 { 1.0 } else { -1.0 },
+                if rng.below(2) == 0 { 1.0 } else { -1.0 },
+            );
+        }
+        let back = [0.0, 0.5, 16.0][rng.below(3)];
+        return Query {
+            origin: point - direction * back,
+            direction,
+            range: if back == 0.0 {
+                Interval::ALL
+            } else {
+                Interval::POSITIVE
+            },
+        };
+    }
     // The exact tie: straight down the z axis from the origin.
-    if scene.name == "ties" && rng.below(4) == 0 {
+    if (scene.name == "ties" || scene.name == "mixed") && rng.below(4) == 0 {
         return Query {
             origin: Vec3::ZERO,
             direction: Vec3::Z,

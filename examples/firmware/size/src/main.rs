@@ -13,8 +13,9 @@
 use core::hint::black_box;
 use cortex_m_rt::entry;
 
-/// Twelve floats that the compiler cannot see through: a ray, a sphere and a
-/// plane, as a firmware would receive them from a sensor or a table.
+/// Floats that the compiler cannot see through: a ray and the parameters of
+/// each shape (shared between shapes where they fit), as a firmware would
+/// receive them from a sensor or a table.
 static INPUT: [f32; 13] = [
     0.0, 0.0, -5.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0,
 ];
@@ -27,12 +28,22 @@ fn main() -> ! {
     }
 }
 
-#[cfg(not(any(feature = "sphere", feature = "plane")))]
+#[cfg(not(any(
+    feature = "sphere",
+    feature = "plane",
+    feature = "triangle",
+    feature = "box"
+)))]
 fn probe(v: &[f32; 13]) {
     black_box(v);
 }
 
-#[cfg(any(feature = "sphere", feature = "plane"))]
+#[cfg(any(
+    feature = "sphere",
+    feature = "plane",
+    feature = "triangle",
+    feature = "box"
+))]
 fn probe(v: &[f32; 13]) {
     use rayhit::{glam::Vec3, Interval, Ray, Surface};
     let Ok(ray) = Ray::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])) else {
@@ -46,11 +57,31 @@ fn probe(v: &[f32; 13]) {
     if let Ok(plane) = rayhit::Plane::new(v[10], v[11], v[12], v[9]) {
         consume(plane.closest_hit(&ray, Interval::POSITIVE));
     }
+    #[cfg(feature = "triangle")]
+    {
+        let corner = Vec3::new(v[6], v[7], v[8]);
+        let (a, b) = (Vec3::new(v[9], v[10], v[11]), Vec3::new(v[11], v[9], v[10]));
+        if let Ok(triangle) = rayhit::Triangle::new(corner, corner + a, corner + b) {
+            consume(triangle.closest_hit(&ray, Interval::POSITIVE));
+        }
+    }
+    #[cfg(feature = "box")]
+    {
+        let (centre, half) = (Vec3::new(v[6], v[7], v[8]), Vec3::splat(v[9]));
+        if let Ok(aabb) = rayhit::Aabb::new(centre - half, centre + half) {
+            consume(aabb.closest_hit(&ray, Interval::POSITIVE));
+        }
+    }
 }
 
 /// Every field of the hit, as a firmware would use it, one scalar at a time
 /// (passing the whole `Option<Hit>` to `black_box` would measure a memcpy).
-#[cfg(any(feature = "sphere", feature = "plane"))]
+#[cfg(any(
+    feature = "sphere",
+    feature = "plane",
+    feature = "triangle",
+    feature = "box"
+))]
 fn consume(hit: Option<rayhit::Hit>) {
     if let Some(hit) = hit {
         for x in [hit.t, hit.normal.x, hit.normal.y, hit.normal.z, hit.error] {
