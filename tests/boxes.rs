@@ -5,7 +5,9 @@
 
 mod common;
 
-use common::{point_f64, ray_of, show, RAYS, SCALES};
+use common::{
+    closest_ts, per_scale, point_f64, ray_of, show, Distribution, PerScale, RAYS, SCALES,
+};
 use rayhit::glam::Vec3;
 use rayhit::{Aabb, AabbError, Full, Hit, Interval, Ray, Solid, Spans, Surface, MAX_COORD};
 use rayhit_reference::boxes::{self as reference, BoxCase, HARD_KINDS};
@@ -20,15 +22,11 @@ fn box_case(c: &BoxCase) -> (Aabb, Ray) {
     (b, ray_of(c.origin, c.direction))
 }
 
-fn distribution(scale: f64) -> &'static (Vec<BoxCase>, Vec<Truth>) {
-    static CACHE: [OnceLock<(Vec<BoxCase>, Vec<Truth>)>; 4] = [const { OnceLock::new() }; 4];
-    let k = SCALES
-        .iter()
-        .position(|&s| s == scale)
-        .expect("a report scale");
-    CACHE[k].get_or_init(|| {
-        let cases = reference::box_cases(scale, RAYS, 5000 + k as u64);
-        let truth = truths(&cases, 6000 + k as u64);
+fn distribution(scale: f64) -> &'static Distribution<BoxCase> {
+    static CACHE: PerScale<BoxCase> = [const { OnceLock::new() }; 4];
+    per_scale(&CACHE, scale, |scale, k| {
+        let cases = reference::box_cases(scale, RAYS, 5000 + k);
+        let truth = truths(&cases, 6000 + k);
         (cases, truth)
     })
 }
@@ -53,13 +51,7 @@ fn naive(b: &Aabb, r: &Ray, range: Interval) -> Option<Hit> {
 }
 
 fn answers(query: Query, cases: &[BoxCase]) -> Vec<Option<f32>> {
-    cases
-        .iter()
-        .map(|c| {
-            let (b, r) = box_case(c);
-            query(&b, &r, Interval::POSITIVE).map(|h| h.t)
-        })
-        .collect()
+    closest_ts(cases, box_case, query)
 }
 
 /// The conservative-culling promise on every ray, ill-conditioned or not:

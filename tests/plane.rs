@@ -2,27 +2,26 @@
 
 mod common;
 
-use common::{plane_case, point_f64, ray_of, show, unit_defect, RAYS, SCALES};
+use common::{
+    closest_ts, per_scale, plane_case, point_f64, ray_of, show, unit_defect, Distribution,
+    PerScale, RAYS, SCALES,
+};
 use rayhit::glam::Vec3;
 use rayhit::math::Libm;
 use rayhit::shapes::plane::MAX_PLANE_DISTANCE;
 use rayhit::{normal_tolerance, Interval, Plane, Ray, Solid, Spans, Surface};
-use rayhit_reference::measure::{samples, truths, Truth};
+use rayhit_reference::measure::{samples, truths};
 use rayhit_reference::plane as reference;
 use rayhit_reference::rays::{self, PlaneCase};
 use rayhit_reference::stats::Stats;
 use rayhit_reference::ulp::ulp_error;
 use std::sync::OnceLock;
 
-fn distribution(scale: f64) -> &'static (Vec<PlaneCase>, Vec<Truth>) {
-    static CACHE: [OnceLock<(Vec<PlaneCase>, Vec<Truth>)>; 4] = [const { OnceLock::new() }; 4];
-    let k = SCALES
-        .iter()
-        .position(|&s| s == scale)
-        .expect("a report scale");
-    CACHE[k].get_or_init(|| {
-        let cases = rays::plane_cases(scale, RAYS, 3000 + k as u64);
-        let truth = truths(&cases, 4000 + k as u64);
+fn distribution(scale: f64) -> &'static Distribution<PlaneCase> {
+    static CACHE: PerScale<PlaneCase> = [const { OnceLock::new() }; 4];
+    per_scale(&CACHE, scale, |scale, k| {
+        let cases = rays::plane_cases(scale, RAYS, 3000 + k);
+        let truth = truths(&cases, 4000 + k);
         (cases, truth)
     })
 }
@@ -31,13 +30,7 @@ fn distribution(scale: f64) -> &'static (Vec<PlaneCase>, Vec<Truth>) {
 fn meets_the_accuracy_bar_at_every_scale() {
     for scale in SCALES {
         let (cases, truth) = distribution(scale);
-        let t32: Vec<Option<f32>> = cases
-            .iter()
-            .map(|c| {
-                let (p, r) = plane_case(c);
-                p.closest_hit(&r, Interval::POSITIVE).map(|h| h.t)
-            })
-            .collect();
+        let t32 = closest_ts(cases, plane_case, Plane::closest_hit);
         let s = Stats::from_samples(&samples(truth, &t32));
         show("plane robust", scale, &s);
         assert!(s.p99_ulp <= 2.0, "p99 {} ULP at scale {scale}", s.p99_ulp);

@@ -4,7 +4,10 @@
 
 mod common;
 
-use common::{point_f64, ray_of, show, unit_defect, RAYS, SCALES};
+use common::{
+    closest_ts, per_scale, point_f64, ray_of, show, unit_defect, Distribution, PerScale, RAYS,
+    SCALES,
+};
 use rayhit::glam::Vec3;
 use rayhit::math::Libm;
 use rayhit::{
@@ -21,15 +24,11 @@ fn slab_case(c: &SlabCase) -> (Slab, Ray) {
     (s, ray_of(c.origin, c.direction))
 }
 
-fn distribution(scale: f64) -> &'static (Vec<SlabCase>, Vec<Truth>) {
-    static CACHE: [OnceLock<(Vec<SlabCase>, Vec<Truth>)>; 4] = [const { OnceLock::new() }; 4];
-    let k = SCALES
-        .iter()
-        .position(|&s| s == scale)
-        .expect("a report scale");
-    CACHE[k].get_or_init(|| {
-        let cases = reference::slab_cases(scale, RAYS, 7000 + k as u64);
-        let truth = truths(&cases, 8000 + k as u64);
+fn distribution(scale: f64) -> &'static Distribution<SlabCase> {
+    static CACHE: PerScale<SlabCase> = [const { OnceLock::new() }; 4];
+    per_scale(&CACHE, scale, |scale, k| {
+        let cases = reference::slab_cases(scale, RAYS, 7000 + k);
+        let truth = truths(&cases, 8000 + k);
         (cases, truth)
     })
 }
@@ -45,14 +44,7 @@ fn naive(s: &Slab, r: &Ray, range: Interval) -> Option<Hit> {
 }
 
 fn stats_of(query: Query, cases: &[SlabCase], truth: &[Truth]) -> Stats {
-    let t32: Vec<Option<f32>> = cases
-        .iter()
-        .map(|c| {
-            let (s, r) = slab_case(c);
-            query(&s, &r, Interval::POSITIVE).map(|h| h.t)
-        })
-        .collect();
-    Stats::from_samples(&samples(truth, &t32))
+    Stats::from_samples(&samples(truth, &closest_ts(cases, slab_case, query)))
 }
 
 #[test]

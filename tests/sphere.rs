@@ -4,7 +4,10 @@
 
 mod common;
 
-use common::{point_f64, ray_of, show, sphere_case, unit_defect, RAYS, SCALES};
+use common::{
+    closest_ts, per_scale, point_f64, ray_of, show, sphere_case, unit_defect, Distribution,
+    PerScale, RAYS, SCALES,
+};
 use rayhit::glam::Vec3;
 use rayhit::math::Libm;
 use rayhit::{
@@ -19,15 +22,11 @@ use std::sync::OnceLock;
 
 /// The seeded distributions and their reference truths, computed once per
 /// test binary (each truth costs 33 reference queries).
-fn distribution(scale: f64) -> &'static (Vec<SphereCase>, Vec<Truth>) {
-    static CACHE: [OnceLock<(Vec<SphereCase>, Vec<Truth>)>; 4] = [const { OnceLock::new() }; 4];
-    let k = SCALES
-        .iter()
-        .position(|&s| s == scale)
-        .expect("a report scale");
-    CACHE[k].get_or_init(|| {
-        let cases = rays::sphere_cases(scale, RAYS, 1000 + k as u64);
-        let truth = truths(&cases, 2000 + k as u64);
+fn distribution(scale: f64) -> &'static Distribution<SphereCase> {
+    static CACHE: PerScale<SphereCase> = [const { OnceLock::new() }; 4];
+    per_scale(&CACHE, scale, |scale, k| {
+        let cases = rays::sphere_cases(scale, RAYS, 1000 + k);
+        let truth = truths(&cases, 2000 + k);
         (cases, truth)
     })
 }
@@ -60,14 +59,7 @@ fn early_reject(s: &Sphere, r: &Ray, range: Interval) -> Option<Hit> {
 }
 
 fn stats_of(query: Query, cases: &[SphereCase], truth: &[Truth]) -> Stats {
-    let t32: Vec<Option<f32>> = cases
-        .iter()
-        .map(|c| {
-            let (s, r) = sphere_case(c);
-            query(&s, &r, Interval::POSITIVE).map(|h| h.t)
-        })
-        .collect();
-    Stats::from_samples(&samples(truth, &t32))
+    Stats::from_samples(&samples(truth, &closest_ts(cases, sphere_case, query)))
 }
 
 #[test]

@@ -3,14 +3,16 @@
 
 mod common;
 
-use common::{point_f64, ray_of, show, unit_defect, RAYS, SCALES};
+use common::{
+    per_scale, point_f64, ray_of, show, unit_defect, Distribution, PerScale, RAYS, SCALES,
+};
 use rayhit::glam::Vec3;
 use rayhit::math::Libm;
 use rayhit::{
     normal_tolerance, Interval, MeshError, Ray, Surface, Triangle, TriangleError, TriangleMesh,
     MAX_COORD,
 };
-use rayhit_reference::measure::{samples, Truth};
+use rayhit_reference::measure::samples;
 use rayhit_reference::stats::Stats;
 use rayhit_reference::triangle::{self as reference, TriangleCase};
 use rayhit_reference::ulp::ulp_error;
@@ -23,15 +25,11 @@ fn triangle_of(c: &TriangleCase) -> Triangle {
     Triangle::new(a, b, d).expect("the distribution gives valid triangles")
 }
 
-fn distribution(scale: f64) -> &'static (Vec<TriangleCase>, Vec<Truth>) {
-    static CACHE: [OnceLock<(Vec<TriangleCase>, Vec<Truth>)>; 4] = [const { OnceLock::new() }; 4];
-    let k = SCALES
-        .iter()
-        .position(|&s| s == scale)
-        .expect("a report scale");
-    CACHE[k].get_or_init(|| {
-        let cases = reference::triangle_cases(scale, RAYS, 5000 + k as u64);
-        let truth = reference::truths(&cases, 6000 + k as u64);
+fn distribution(scale: f64) -> &'static Distribution<TriangleCase> {
+    static CACHE: PerScale<TriangleCase> = [const { OnceLock::new() }; 4];
+    per_scale(&CACHE, scale, |scale, k| {
+        let cases = reference::triangle_cases(scale, RAYS, 5000 + k);
+        let truth = reference::truths(&cases, 6000 + k);
         (cases, truth)
     })
 }

@@ -3,9 +3,11 @@
 #![allow(dead_code)] // each test file uses a different subset
 
 use rayhit::glam::Vec3;
-use rayhit::{Hit, Plane, Ray, Sphere};
+use rayhit::{Hit, Interval, Plane, Ray, Sphere};
+use rayhit_reference::measure::Truth;
 use rayhit_reference::rays::{PlaneCase, SphereCase};
 use rayhit_reference::stats::Stats;
+use std::sync::OnceLock;
 
 /// The distance-to-size ratios every distribution sweeps.
 pub const SCALES: [f64; 4] = [1.0, 1e2, 1e4, 1e6];
@@ -13,6 +15,45 @@ pub const SCALES: [f64; 4] = [1.0, 1e2, 1e4, 1e6];
 /// Rays per distribution: the wrong-classification bar of 1e-5 needs at least
 /// 10⁵ rays to mean anything.
 pub const RAYS: usize = 100_000;
+
+/// A seeded distribution of cases and their reference truths.
+pub type Distribution<C> = (Vec<C>, Vec<Truth>);
+
+/// One [`Distribution`] per report scale, computed once per test binary
+/// (each truth costs dozens of reference queries). Statics cannot be
+/// generic, so each test file declares its own.
+pub type PerScale<C> = [OnceLock<Distribution<C>>; 4];
+
+/// The distribution at `scale` (one of [`SCALES`]), made on first use by
+/// `make(scale, k)`, with k the scale's index, for the seeds.
+pub fn per_scale<C>(
+    cache: &'static PerScale<C>,
+    scale: f64,
+    make: impl FnOnce(f64, u64) -> Distribution<C>,
+) -> &'static Distribution<C> {
+    let k = SCALES
+        .iter()
+        .position(|&s| s == scale)
+        .expect("a report scale");
+    cache[k].get_or_init(|| make(scale, k as u64))
+}
+
+/// The t of each case's closest hit over (0, ∞), the core's shape and ray
+/// built from the case by `build`: what the report's statistics compare
+/// with the truths.
+pub fn closest_ts<C, S>(
+    cases: &[C],
+    build: impl Fn(&C) -> (S, Ray),
+    query: impl Fn(&S, &Ray, Interval) -> Option<Hit>,
+) -> Vec<Option<f32>> {
+    cases
+        .iter()
+        .map(|c| {
+            let (shape, ray) = build(c);
+            query(&shape, &ray, Interval::POSITIVE).map(|h| h.t)
+        })
+        .collect()
+}
 
 /// The core's sphere and ray for a case (the distributions only produce
 /// valid inputs).
