@@ -32,6 +32,17 @@ use std::time::Instant;
 mod boxes;
 #[path = "tradeoff/kdop.rs"]
 mod kdop;
+#[cfg(feature = "instance")]
+#[path = "tradeoff/instance.rs"]
+mod instance;
+#[cfg(feature = "polygon")]
+#[path = "tradeoff/polygon.rs"]
+mod polygon;
+#[cfg(feature = "polyhedron")]
+#[path = "tradeoff/polyhedron.rs"]
+mod polyhedron;
+#[path = "tradeoff/watertight.rs"]
+mod watertight;
 #[path = "tradeoff/slab.rs"]
 mod slab;
 #[path = "tradeoff/triangle.rs"]
@@ -335,6 +346,12 @@ fn main() {
     rows.extend(slab::rows(n));
     rows.extend(kdop::rows(n));
     rows.extend(triangle::rows(n));
+    #[cfg(feature = "polygon")]
+    rows.extend(polygon::rows(n));
+    #[cfg(feature = "instance")]
+    rows.extend(instance::rows(n));
+    #[cfg(feature = "polyhedron")]
+    rows.extend(polyhedron::rows(n));
 
     let dir = output_dir();
     std::fs::create_dir_all(&dir).expect("create target/tradeoff");
@@ -342,6 +359,7 @@ fn main() {
     println!("{table}");
     std::fs::write(dir.join("report.csv"), csv(&rows)).expect("write report.csv");
     std::fs::write(dir.join("report.md"), &table).expect("write report.md");
+    watertight::write(&dir);
     plot(&rows, &dir.join("tradeoff.svg")).expect("write tradeoff.svg");
     println!("wrote {}", dir.join("report.{csv,md}").display());
     println!("wrote {}", dir.join("tradeoff.svg").display());

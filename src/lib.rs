@@ -71,6 +71,8 @@
 
 pub mod budget;
 pub mod hit;
+#[cfg(feature = "instance")]
+pub mod instance;
 pub mod math;
 pub mod ray;
 pub mod shape;
@@ -87,6 +89,14 @@ pub use shapes::boxes::{Aabb, AabbError};
 pub use shapes::kdop::{Kdop, KdopAxes, KdopError, KdopRay};
 #[cfg(feature = "plane")]
 pub use shapes::plane::{Plane, PlaneError};
+// (Glob re-exports while issue 4's new modules are written; made explicit
+// when they land.)
+#[cfg(feature = "instance")]
+pub use instance::*;
+#[cfg(feature = "polygon")]
+pub use shapes::polygon::*;
+#[cfg(feature = "polyhedron")]
+pub use shapes::polyhedron::*;
 #[cfg(feature = "slab")]
 pub use shapes::slab::{Slab, SlabError};
 #[cfg(feature = "sphere")]

@@ -1,0 +1,3 @@
+//! (being written for issue 4)
+
+pub(super) fn write(_dir: &std::path::Path) {}
