@@ -30,23 +30,23 @@ use std::time::Instant;
 // benches/, hence the path).
 #[path = "tradeoff/boxes.rs"]
 mod boxes;
-#[path = "tradeoff/kdop.rs"]
-mod kdop;
 #[cfg(feature = "instance")]
 #[path = "tradeoff/instance.rs"]
 mod instance;
+#[path = "tradeoff/kdop.rs"]
+mod kdop;
 #[cfg(feature = "polygon")]
 #[path = "tradeoff/polygon.rs"]
 mod polygon;
 #[cfg(feature = "polyhedron")]
 #[path = "tradeoff/polyhedron.rs"]
 mod polyhedron;
-#[path = "tradeoff/watertight.rs"]
-mod watertight;
 #[path = "tradeoff/slab.rs"]
 mod slab;
 #[path = "tradeoff/triangle.rs"]
 mod triangle;
+#[path = "tradeoff/watertight.rs"]
+mod watertight;
 
 /// Timed passes per variant; the median is reported.
 const PASSES: usize = 7;
@@ -276,6 +276,11 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
+    // The watertightness table alone, without the report rows.
+    if std::env::var("RAYHIT_BENCH_ONLY").as_deref() == Ok("watertight") {
+        watertight::write(&output_dir());
+        return;
+    }
     let mut rows = Vec::new();
 
     for (k, scale) in [1.0, 1e2, 1e4, 1e6].into_iter().enumerate() {
