@@ -174,7 +174,6 @@ impl ShearedRay {
             z: pz,
         }
     }
-
 }
 
 #[cfg(test)]
