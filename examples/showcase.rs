@@ -2,7 +2,8 @@
 //! On the left every surface uses its robust intersector (`closest_hit`), on
 //! the right the textbook form: the quadratic formula for spheres
 //! (`closest_hit_naive`), Möller–Trumbore for triangles, the notes' slab test
-//! for boxes; for primary and shadow rays alike.
+//! for boxes, the notes' dominant-axis projection for polygons; for primary
+//! and shadow rays alike.
 //!
 //! ```text
 //! cargo run --release --example showcase [output.png]
@@ -20,10 +21,11 @@
 //!   discriminant b² − 4c is rounding noise: the moon dissolves into speckle.
 //!
 //! Near the camera stand three balls, a crate (an [`Aabb`]), a pyramid of four
-//! [`Triangle`]s sharing edges, and a one-sided wall (a [`Plane`]).
+//! [`Triangle`]s sharing edges, a star-shaped sign (a concave [`Polygon`]
+//! owning its ten vertices) and a one-sided wall (a [`Plane`]).
 
 use rayhit::glam::{vec3, Vec3};
-use rayhit::{Aabb, Hit, Interval, Plane, Ray, Sphere, Surface, Triangle};
+use rayhit::{Aabb, Hit, Interval, OwnedPolygon, Plane, Ray, Sphere, Surface, Triangle};
 use std::error::Error;
 use std::time::Instant;
 
@@ -72,6 +74,7 @@ enum Object {
     Plane(Plane),
     Triangle(Triangle),
     Box(Aabb),
+    Polygon(OwnedPolygon<10>),
 }
 
 impl Object {
@@ -87,6 +90,8 @@ impl Object {
             }
             (Object::Box(b), Variant::Robust) => b.closest_hit(ray, range),
             (Object::Box(b), Variant::Naive) => b.closest_hit_naive(ray, range),
+            (Object::Polygon(p), Variant::Robust) => p.closest_hit(ray, range),
+            (Object::Polygon(p), Variant::Naive) => p.closest_hit_dominant_axis(ray, range),
         }
     }
 
@@ -97,6 +102,7 @@ impl Object {
             (Object::Plane(p), _) => p.any_hit(ray, range),
             (Object::Triangle(t), Variant::Robust) => t.any_hit(ray, range),
             (Object::Box(b), Variant::Robust) => b.any_hit(ray, range),
+            (Object::Polygon(p), Variant::Robust) => p.any_hit(ray, range),
             (_, Variant::Naive) => self.closest_hit(ray, range, variant).is_some(),
         }
     }
@@ -127,6 +133,13 @@ impl From<Aabb> for Object {
     /// Lets [`Scene::add`] take a box as it is.
     fn from(aabb: Aabb) -> Object {
         Object::Box(aabb)
+    }
+}
+
+impl From<OwnedPolygon<10>> for Object {
+    /// Lets [`Scene::add`] take a polygon as it is.
+    fn from(polygon: OwnedPolygon<10>) -> Object {
+        Object::Polygon(polygon)
     }
 }
 
@@ -357,6 +370,17 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
     for k in 0..4 {
         scene.add(Triangle::new(base[k], base[(k + 1) % 4], apex)?, STONE);
     }
+    // A five-pointed star standing on one point, facing the camera (−z):
+    // concave, so the crossings test decides the notches.
+    let (centre, outer, inner) = (vec3(-0.4, 1.35, 8.5), 0.75, 0.3);
+    let star: Vec<Vec3> = (0..10)
+        .map(|k| {
+            let angle = std::f32::consts::PI * (0.5 - k as f32 / 5.0);
+            let r = if k % 2 == 0 { outer } else { inner };
+            centre + vec3(-angle.cos(), angle.sin(), 0.0) * r
+        })
+        .collect();
+    scene.add(OwnedPolygon::<10>::new(&star)?, GOLD);
     scene.add(moon, MOON);
     Ok((scene, moon))
 }
