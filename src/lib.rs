@@ -46,6 +46,7 @@
 //! | `box` | yes | [`Aabb`], the axis-aligned box by slabs |
 //! | `kdop` | yes | [`Kdop`] over shared [`KdopAxes`]: a conservative bounding volume of k slabs, with per-ray values shared by all k-DOPs ([`KdopRay`]) |
 //! | `slab` | yes | [`Slab`], the solid between two parallel planes (enables `plane`) |
+//! | `instance` | no | `Instance`: any surface through an affine map (ray into object space and back); with `box`, `OrientedBox` |
 //! | `micromath` | no | the approximate backend `math::Fast`, for explicit use |
 //! | `fast-math` | no | makes `math::Fast` the default backend |
 //! | `hw-sqrt` | no | `vsqrt.f32` for square roots on hard-float Cortex-M (same bits as libm) |
