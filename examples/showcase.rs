@@ -22,10 +22,14 @@
 //!
 //! Near the camera stand three balls, a crate (an [`Aabb`]), a pyramid of four
 //! [`Triangle`]s sharing edges, a star-shaped sign (a concave [`Polygon`]
-//! owning its ten vertices) and a one-sided wall (a [`Plane`]).
+//! owning its ten vertices), a second crate turned about the vertical (an
+//! [`OrientedBox`]: the unit cube through an [`rayhit::Instance`]) and a
+//! one-sided wall (a [`Plane`]).
 
-use rayhit::glam::{vec3, Vec3};
-use rayhit::{Aabb, Hit, Interval, OwnedPolygon, Plane, Ray, Sphere, Surface, Triangle};
+use rayhit::glam::{vec3, Quat, Vec3};
+use rayhit::{
+    Aabb, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray, Sphere, Surface, Triangle,
+};
 use std::error::Error;
 use std::time::Instant;
 
@@ -75,6 +79,7 @@ enum Object {
     Triangle(Triangle),
     Box(Aabb),
     Polygon(OwnedPolygon<10>),
+    OrientedBox(OrientedBox),
 }
 
 impl Object {
@@ -92,6 +97,9 @@ impl Object {
             (Object::Box(b), Variant::Naive) => b.closest_hit_naive(ray, range),
             (Object::Polygon(p), Variant::Robust) => p.closest_hit(ray, range),
             (Object::Polygon(p), Variant::Naive) => p.closest_hit_dominant_axis(ray, range),
+            // The instance's robust form on both panels: its textbook form
+            // (transform and slab test in plain f32) is a row of the report.
+            (Object::OrientedBox(b), _) => b.closest_hit(ray, range),
         }
     }
 
@@ -103,6 +111,7 @@ impl Object {
             (Object::Triangle(t), Variant::Robust) => t.any_hit(ray, range),
             (Object::Box(b), Variant::Robust) => b.any_hit(ray, range),
             (Object::Polygon(p), Variant::Robust) => p.any_hit(ray, range),
+            (Object::OrientedBox(b), _) => b.any_hit(ray, range),
             (_, Variant::Naive) => self.closest_hit(ray, range, variant).is_some(),
         }
     }
@@ -140,6 +149,13 @@ impl From<OwnedPolygon<10>> for Object {
     /// Lets [`Scene::add`] take a polygon as it is.
     fn from(polygon: OwnedPolygon<10>) -> Object {
         Object::Polygon(polygon)
+    }
+}
+
+impl From<OrientedBox> for Object {
+    /// Lets [`Scene::add`] take an oriented box as it is.
+    fn from(oriented: OrientedBox) -> Object {
+        Object::OrientedBox(oriented)
     }
 }
 
@@ -381,6 +397,13 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
         })
         .collect();
     scene.add(OwnedPolygon::<10>::new(&star)?, GOLD);
+    // A crate turned 35° about the vertical, resting on the ground.
+    let turned = Quat::from_rotation_y(35f32.to_radians());
+    let half = vec3(0.4, 0.3, 0.3);
+    scene.add(
+        OrientedBox::oriented_box(vec3(1.5, 0.3, 3.6), half, turned)?,
+        WOOD,
+    );
     scene.add(moon, MOON);
     Ok((scene, moon))
 }
