@@ -281,6 +281,11 @@ fn main() {
         watertight::write(&output_dir());
         return;
     }
+    // The box rows alone, printed (for tuning the box against parry3d).
+    if std::env::var("RAYHIT_BENCH_ONLY").as_deref() == Ok("box") {
+        println!("{}", markdown(&boxes::rows(n)));
+        return;
+    }
     let mut rows = Vec::new();
 
     for (k, scale) in [1.0, 1e2, 1e4, 1e6].into_iter().enumerate() {

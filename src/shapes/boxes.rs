@@ -33,14 +33,22 @@
 //!    sees. Each t of step 2 carries three roundings (difference,
 //!    reciprocal, product), a relative error below γ₃; the entry is lowered
 //!    and the exit raised by γ₄·|t| (γ₃ and the widening's own rounding). This is Ize's (2013) 1 + 2γ₃ on t_far, made symmetric and
-//!    valid for negative t. An empty widened interval is a certain miss;
-//!    one whose unwidened ends are farther apart than both widenings is a
-//!    certain hit.
+//!    valid for negative t. A widened interval that is empty or outside the
+//!    range is a certain miss. The two ends are also weighed together: if
+//!    far − near, computed, exceeds γ₃·(|near| + |far|) (with room for the
+//!    test's own roundings) the exact ends are in order, a certain hit; if
+//!    near − far does, a certain miss. That leaves step 5 a band three
+//!    quarters as wide as widening each end alone would.
 //! 5. Between the two (a ray within a few ULP of an edge or a corner), each
 //!    pair (entry of axis i, exit of axis j) that step 4 could not decide
 //!    is decided exactly, as a comparison of error-free products (TwoSum
 //!    for the differences, TwoProduct for the cross-multiplication by the
 //!    direction components): usually one pair, at a corner two or three.
+//!    A filter comes first: with the differences exact, products rounded
+//!    once each are within u·(|p₁| + |p₂|) of the exact comparison, which
+//!    settles all but the rays within about u·|t| of the edge; only those
+//!    pay for TwoProduct. This step is out of line (`#[cold]`): below
+//!    D/r = 10⁴ almost no ray reaches it.
 //!    So a ray whose line meets the closed box is never rejected, and none
 //!    that misses it is accepted. Against the user's unnormalised direction
 //!    (the reference's input) what is left is `Ray::new`'s rounding of the
@@ -131,6 +139,17 @@ impl core::error::Error for AabbError {}
 /// t̂(1 − γ₄(1 − u))(1 + u) ≤ t̂(1 − γ₃) for t̂ > 0, and likewise below 0).
 const WIDEN_FAST: f32 = gamma(4);
 
+/// Step 4's certain hit and certain miss, which weigh the two ends of the
+/// slab interval together: γ₃ for the three roundings of each end, times
+/// 1 + 2⁻¹⁸ (rounded up) for the test's own three roundings. If the computed
+/// |far − near| is at least this times the computed |near| + |far|, the
+/// exact ends are ordered the same way: the exact |far − near| is at least
+/// (1 − u)²/(1 + u)·(1 + 2⁻¹⁸)·γ₃·(|near| + |far|) ≥ γ₃·(|near| + |far|),
+/// which the ends' errors cannot close. The band left to step 5 is three
+/// quarters of the one that widening each end by γ₄ alone leaves (at
+/// D/r = 10⁶, 35% of the report's rays reach step 5 instead of 44%).
+const WIDEN_GAP: f32 = math::next_up(gamma(3) * (1.0 + 1.0 / 262_144.0));
+
 /// Step 7's inflation of the summed distance terms, 1 + γ₄ (a constant,
 /// so that it is folded at compile time).
 const HIT_INFLATE: f32 = 1.0 + gamma(4);
@@ -175,14 +194,6 @@ impl Slabs {
 #[inline]
 fn meets(lo: f32, hi: f32, range: Interval) -> bool {
     lo <= hi && range.overlaps(lo, hi)
-}
-
-/// Whether a ≤ b certainly holds for the exact values of two slab t's of
-/// step 2 (each within γ₃ relative): a raised is at most b lowered, each
-/// by γ₄·|t|.
-#[inline]
-fn certainly_le(a: f32, b: f32) -> bool {
-    raise(a, WIDEN_FAST) <= lower(b, WIDEN_FAST)
 }
 
 /// t lowered by `g·|t|` (an infinite t gives NaN, which the callers' `<=`
@@ -316,50 +327,94 @@ impl Aabb {
         // too. Only a true dᵢ = ±0 leaves ±∞ and NaN to step 3. Tested once
         // on the bits, off the common path.
         let subnormal = |x: f32| (x.to_bits() & 0x7fff_ffff).wrapping_sub(1) < 0x007f_ffff;
-        if subnormal(d[0]) || subnormal(d[1]) || subnormal(d[2]) {
+        if subnormal(d[0]) | subnormal(d[1]) | subnormal(d[2]) {
             Self::divide_subnormal(o, d, entry, exit, &mut tn, &mut tf);
         }
         // 3.
         let s = Slabs::reduce(tn, tf);
-        // 4. Certain miss: the widened interval is empty or outside the range.
+        // 4. Certain miss: the widened interval is empty or outside the
+        //    range, or its ends are certainly in the wrong order (the ends'
+        //    difference beyond their summed error bound, see `WIDEN_GAP`).
         let (lo, hi) = (lower(s.near, WIDEN_FAST), raise(s.far, WIDEN_FAST));
-        if !meets(lo, hi, range) {
+        let gap = s.far - s.near;
+        let slack = (math::abs(s.near) + math::abs(s.far)) * WIDEN_GAP;
+        if !meets(lo, hi, range) || gap < -slack {
             return None;
         }
-        // Certain hit: even narrowed by the same amount, the interval holds.
-        if certainly_le(s.near, s.far) {
+        // Certain hit: the ends certainly in order. (A NaN gap, from
+        // infinite ends, decides neither and goes to step 5.)
+        if gap >= slack {
             return Some(s);
         }
-        // 5. Too close to call (a ray within a few ULP of an edge or a
-        //    corner): decide exactly each pair (entry i, exit j) that step 4
-        //    left open, the binding pair (near, far) first, so that most
-        //    misses fail at once. An entry certainly below the largest, or
-        //    an exit certainly above the smallest, needs no pair of its own:
-        //    entryᵢ ≤ entry_near ≤ exitⱼ follows from the near pair.
-        let (n, f) = (s.near_axis, s.far_axis);
-        let needed = |i: usize, j: usize| {
-            i != j
-                && at(d, i) != 0.0
-                && at(d, j) != 0.0
-                && !certainly_le(at(tn, i), at(tf, j))
-                && (i == n || !certainly_le(at(tn, i), at(tn, n)))
-                && (j == f || !certainly_le(at(tf, f), at(tf, j)))
-        };
-        let (ei, xj) = (at(entry, n), at(exit, f));
-        if needed(n, f) && !Self::le_exactly(ei, at(o, n), at(d, n), xj, at(o, f), at(d, f)) {
-            return None;
+        // 5. Too close to call: out of line (`#[cold]`), so that the common
+        //    path keeps its registers and its code compact.
+        if Self::close_call(o, d, entry, exit, tn, tf, s.near_axis, s.far_axis) {
+            Some(s)
+        } else {
+            None
         }
+    }
+
+    /// Step 5 (a ray within a few ULP of an edge or a corner, where step 4
+    /// could not decide): decide exactly each pair (entry i, exit j) that
+    /// step 4 left open, the binding pair (near axis `n`, far axis `f`)
+    /// first, so that most misses fail at once. An entry certainly below the
+    /// largest, or an exit certainly above the smallest, needs no pair of its
+    /// own: entryᵢ ≤ entry_n ≤ exitⱼ follows from the near pair. A pair with
+    /// a zero direction component needs none either: that slab holds the
+    /// whole line or none of it, and step 4 has decided which.
+    #[cold]
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn close_call(
+        o: [f32; 3],
+        d: [f32; 3],
+        entry: [f32; 3],
+        exit: [f32; 3],
+        tn: [f32; 3],
+        tf: [f32; 3],
+        n: usize,
+        f: usize,
+    ) -> bool {
+        // The binding pair: step 4 found it open (else no call).
+        if n != f
+            && at(d, n) != 0.0
+            && at(d, f) != 0.0
+            && !Self::le_exactly(
+                at(entry, n),
+                at(o, n),
+                at(d, n),
+                at(exit, f),
+                at(o, f),
+                at(d, f),
+            )
+        {
+            return false;
+        }
+        // Step 4's widened ends: entries raised, exits lowered.
+        let up = tn.map(|t| raise(t, WIDEN_FAST));
+        let down = tf.map(|t| lower(t, WIDEN_FAST));
+        let (near_down, far_up) = (lower(at(tn, n), WIDEN_FAST), raise(at(tf, f), WIDEN_FAST));
         for i in 0..3 {
+            // Entry i certainly at most the largest: covered by (n, j).
+            if d[i] == 0.0 || (i != n && up[i] <= near_down) {
+                continue;
+            }
             for j in 0..3 {
-                if (i, j) != (n, f)
-                    && needed(i, j)
-                    && !Self::le_exactly(entry[i], o[i], d[i], exit[j], o[j], d[j])
+                if i == j
+                    || (i, j) == (n, f)
+                    || d[j] == 0.0
+                    || up[i] <= down[j]
+                    || (j != f && far_up <= down[j])
                 {
-                    return None;
+                    continue;
+                }
+                if !Self::le_exactly(entry[i], o[i], d[i], exit[j], o[j], d[j]) {
+                    return false;
                 }
             }
         }
-        Some(s)
+        true
     }
 
     /// Step 2 again, by division, for the axes whose direction component is
@@ -390,16 +445,19 @@ impl Aabb {
     /// (wrong only if the two sides agree to within about u², a tie the
     /// closed box counts as a hit anyway). A product small enough that
     /// TwoProduct could underflow answers "yes", the conservative side.
+    /// Before TwoProduct, a filter with the products rounded once settles
+    /// every pair whose two sides differ by more than about u relative (the
+    /// same answer, as the sign is then certain), so that only pairs within
+    /// about u·|t| of a tie pay for the splits.
     #[inline(never)]
     fn le_exactly(ei: f32, oi: f32, di: f32, xj: f32, oj: f32, dj: f32) -> bool {
         // TwoProduct of a difference (≤ 2⁴¹) and a direction component
         // (≤ 1) is exact while the product stays above 2⁻¹⁰⁰.
         const TINY: f32 = 7.888_609e-31;
-        let scaled = |face: f32, o: f32, m: f32| {
-            let (h, l) = math::two_sum(face, -o);
-            let (p, e) = math::two_product(h, m);
-            (p, e + l * m)
-        };
+        // u·(1 + 2⁻¹⁸): the filter's relative bound with room for its own
+        // rounding; 2⁻¹²⁰ covers underflowed products.
+        const FILTER: f32 = 5.960_487e-8;
+        const SLACK: f32 = 7.523_164e-37;
         let mi = if di < 0.0 {
             -math::abs(dj)
         } else {
@@ -410,12 +468,26 @@ impl Aabb {
         } else {
             math::abs(di)
         };
-        let (p1, t1) = scaled(ei, oi, mi);
-        let (p2, t2) = scaled(xj, oj, mj);
+        // The differences exactly: eᵢ − oᵢ = h1 + l1, xⱼ − oⱼ = h2 + l2.
+        let (h1, l1) = math::two_sum(ei, -oi);
+        let (h2, l2) = math::two_sum(xj, -oj);
+        // A filter first: the products rounded once each, the rest of the
+        // sum tiny. Its error is below u·(|q1| + |q2|)(1 + 9u) + 2u·|dd| (and
+        // a few underflow halves of 2⁻¹⁴⁹, below the absolute slack), so a
+        // |dd| above the bound has the sign of the exact value. This decides
+        // all but the rays within about u·|t| of the edge.
+        let (q1, q2) = (h1 * mi, h2 * mj);
         let tiny = |p: f32| p != 0.0 && math::abs(p) < TINY;
-        if tiny(p1) || tiny(p2) {
+        if tiny(q1) || tiny(q2) {
             return true;
         }
+        let dd = (q1 - q2) + (l1 * mi - l2 * mj);
+        if math::abs(dd) > (math::abs(q1) + math::abs(q2)) * FILTER + SLACK {
+            return dd < 0.0;
+        }
+        let (p1, e1) = math::two_product(h1, mi);
+        let (p2, e2) = math::two_product(h2, mj);
+        let (t1, t2) = (e1 + l1 * mi, e2 + l2 * mj);
         let (s, e) = math::two_sum(p1, -p2);
         s + (e + (t1 - t2)) <= 0.0
     }
@@ -439,7 +511,9 @@ impl Aabb {
 
     /// Steps 6–7 without the hit's normal and bound: the t, the axis and
     /// whether the ray enters, for the first crossing in `range`.
-    #[inline]
+    // Out of line: inlined into a caller's loop, the whole test competes
+    // for its registers and measured slower.
+    #[inline(never)]
     fn crossing(&self, ray: &Ray, range: Interval) -> Option<(f32, usize, bool)> {
         let s = self.slabs(ray, range)?;
         let enter = self.crossing_on(ray, s.near_axis, true);
