@@ -57,8 +57,18 @@ mod rng;
 
 #[cfg(feature = "box")]
 pub mod boxes;
+#[cfg(feature = "kdop")]
+pub mod kdop;
+#[cfg(feature = "mesh")]
+pub mod mesh;
+#[cfg(feature = "instance")]
+pub mod oriented_box;
 #[cfg(feature = "plane")]
 pub mod plane;
+#[cfg(feature = "polygon")]
+pub mod polygon;
+#[cfg(feature = "polyhedron")]
+pub mod polyhedron;
 #[cfg(feature = "slab")]
 pub mod slab;
 #[cfg(feature = "sphere")]
@@ -91,6 +101,39 @@ pub enum Answer {
     /// A closest hit with the barycentric weights of its point's vertices
     /// (triangles), so the digest covers those bits too.
     Barycentric(Option<(Hit, [f32; 3])>),
+    /// A bounding volume's conservative t interval (k-DOPs): its two ends,
+    /// or `None` if the ray certainly misses.
+    Interval(Option<(f32, f32)>),
+    /// A mesh's closest hit: the triangle's index, the hit and its
+    /// barycentrics.
+    Mesh(Option<(u32, Hit, [f32; 3])>),
+    /// Every crossing of a mesh, in index order (`for_each_hit`).
+    Crossings(Crossings),
+}
+
+/// The capacity of [`Crossings`]: the faces of the corpus's largest mesh
+/// (an octahedron), so every crossing fits and a double hit shows up in the
+/// digest rather than being cut off.
+pub const CROSSING_CAPACITY: usize = 8;
+
+/// The crossings a mesh query reported: (triangle, t, entering) for each,
+/// in the order reported, and how many there were in all.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Crossings {
+    /// How many crossings the query reported (may exceed `len` only for a
+    /// mesh larger than [`CROSSING_CAPACITY`] faces).
+    pub count: u32,
+    /// How many of `list` are filled.
+    pub len: u32,
+    /// The first `len` crossings.
+    pub list: [(u32, f32, bool); CROSSING_CAPACITY],
+}
+
+impl Crossings {
+    /// The recorded crossings.
+    pub fn as_slice(&self) -> &[(u32, f32, bool)] {
+        self.list.get(..self.len as usize).unwrap_or(&self.list)
+    }
 }
 
 impl Answer {
@@ -103,6 +146,9 @@ impl Answer {
             Answer::Spans(Ok(spans)) => !spans.is_empty(),
             Answer::Spans(Err(_)) => true,
             Answer::Barycentric(hit) => hit.is_some(),
+            Answer::Interval(interval) => interval.is_some(),
+            Answer::Mesh(hit) => hit.is_some(),
+            Answer::Crossings(c) => c.count > 0,
         }
     }
 }
@@ -161,6 +207,30 @@ impl Digest {
                 self.hit(hit);
                 for w in weights {
                     self.word(w.to_bits());
+                }
+            }
+            Answer::Interval(None) => self.word(0x40),
+            Answer::Interval(Some((t0, t1))) => {
+                self.word(0x41);
+                self.word(t0.to_bits());
+                self.word(t1.to_bits());
+            }
+            Answer::Mesh(None) => self.word(0x50),
+            Answer::Mesh(Some((triangle, hit, weights))) => {
+                self.word(0x51);
+                self.word(*triangle);
+                self.hit(hit);
+                for w in weights {
+                    self.word(w.to_bits());
+                }
+            }
+            Answer::Crossings(c) => {
+                self.word(0x60);
+                self.word(c.count);
+                for (triangle, t, entering) in c.as_slice() {
+                    self.word(*triangle);
+                    self.word(t.to_bits());
+                    self.word(u32::from(*entering));
                 }
             }
         }
@@ -262,6 +332,16 @@ pub fn visit(visitor: &mut impl Visitor) {
     visitor.family(&boxes::FAMILY);
     #[cfg(feature = "slab")]
     visitor.family(&slab::FAMILY);
+    #[cfg(feature = "kdop")]
+    visitor.family(&kdop::FAMILY);
+    #[cfg(feature = "mesh")]
+    visitor.family(&mesh::FAMILY);
+    #[cfg(feature = "polygon")]
+    visitor.family(&polygon::FAMILY);
+    #[cfg(feature = "polyhedron")]
+    visitor.family(&polyhedron::FAMILY);
+    #[cfg(feature = "instance")]
+    visitor.family(&oriented_box::FAMILY);
 }
 
 /// Calls `f(family, variant, summary)` for every variant of every enabled

@@ -10,7 +10,12 @@
         feature = "plane",
         feature = "triangle",
         feature = "box",
-        feature = "slab"
+        feature = "slab",
+        feature = "kdop",
+        feature = "mesh",
+        feature = "polygon",
+        feature = "polyhedron",
+        feature = "instance"
     )),
     allow(dead_code)
 )]

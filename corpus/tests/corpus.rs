@@ -7,10 +7,14 @@
 use rayhit::glam::Vec3;
 use rayhit::{Hit, Interval, Spans, Surface};
 use rayhit_corpus::boxes;
+use rayhit_corpus::kdop::{self, AXES};
+use rayhit_corpus::mesh::{self, INDICES, MESHES};
 use rayhit_corpus::plane::{self, PlaneQuery};
 use rayhit_corpus::sphere::{self, SphereQuery};
 use rayhit_corpus::triangle;
-use rayhit_corpus::{digests, visit, Answer, Digest, Family, Summary, Visitor, MIN_QUERIES};
+use rayhit_corpus::{
+    digests, visit, Answer, Crossings, Digest, Family, Summary, Visitor, MIN_QUERIES,
+};
 
 /// Every (family, variant) summary.
 fn summaries() -> Vec<(&'static str, &'static str, Summary)> {
@@ -52,7 +56,18 @@ fn every_family_has_enough_queries_and_unique_variant_names() {
     }
     let mut check = Check(Vec::new());
     visit(&mut check);
-    assert_eq!(check.0, ["sphere", "plane", "triangle", "box", "slab"]);
+    let mut expected = vec!["sphere", "plane", "triangle", "box", "slab", "kdop", "mesh"];
+    // The families of surfaces not in the default set, when named.
+    if cfg!(feature = "polygon") {
+        expected.push("polygon");
+    }
+    if cfg!(feature = "polyhedron") {
+        expected.push("polyhedron");
+    }
+    if cfg!(feature = "instance") {
+        expected.push("oriented_box");
+    }
+    assert_eq!(check.0, expected);
 }
 
 #[test]
@@ -76,6 +91,8 @@ fn the_corpus_and_its_digests_are_reproducible() {
         assert_eq!(plane::query(i), plane::query(i));
         assert_eq!(triangle::query(i), triangle::query(i));
         assert_eq!(boxes::query(i), boxes::query(i));
+        assert_eq!(kdop::query(i), kdop::query(i));
+        assert_eq!(mesh::query(i), mesh::query(i));
     }
     // Different variants answer differently somewhere (the digest is not
     // blind to the answers), and the two textbook sphere forms, which are
@@ -85,6 +102,9 @@ fn the_corpus_and_its_digests_are_reproducible() {
     assert_ne!(digest("sphere", "naive"), digest("sphere", "robust"));
     assert_ne!(digest("plane", "naive"), digest("plane", "robust"));
     assert_eq!(digest("sphere", "naive"), digest("sphere", "early_reject"));
+    // The k-DOP's per-ray values are the same computed in the query or in
+    // the variant, so sharing them changes no bit.
+    assert_eq!(digest("kdop", "robust"), digest("kdop", "shared"));
 }
 
 /// The digest of a sequence of answers.
@@ -158,6 +178,11 @@ fn the_digest_changes_when_any_bit_of_any_answer_changes() {
         Answer::Any(true),
         Answer::Spans(Ok(Spans::new())),
         Answer::Spans(Err(rayhit::Full)),
+        Answer::Barycentric(None),
+        Answer::Interval(None),
+        Answer::Interval(Some((0.0, 0.0))),
+        Answer::Mesh(None),
+        Answer::Crossings(Crossings::default()),
     ];
     for (i, a) in tags.iter().enumerate() {
         for b in &tags[i + 1..] {
@@ -204,6 +229,15 @@ fn no_query_is_a_generator_fallback() {
             (Vec3::splat(-1.0), Vec3::ONE),
             "{q:?}"
         );
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+    for q in kdop::FAMILY.queries() {
+        assert_eq!(q.axes.normals(), &AXES, "{q:?}");
+        assert_ne!(q.kdop, kdop::unit(), "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+    }
+    for q in mesh::FAMILY.queries() {
+        assert_eq!(q.mesh.len(), INDICES.len(), "{q:?}");
         assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
     }
 }
@@ -349,17 +383,21 @@ fn the_default_queries_agree_with_each_other() {
             // Triangles are surfaces, not solids: no spans.
             let spans = family.variant("spans");
             for (i, q) in family.queries().enumerate() {
-                let closest = match (robust.run)(&q) {
-                    Answer::Closest(hit) => hit,
-                    Answer::Barycentric(hit) => hit.map(|(hit, _)| hit),
-                    other => panic!("robust answered {other:?}"),
-                };
+                let answer = (robust.run)(&q);
                 assert_eq!(
                     (any.run)(&q).is_hit(),
-                    closest.is_some(),
+                    answer.is_hit(),
                     "{} {i}",
                     family.name
                 );
+                let closest = match answer {
+                    Answer::Closest(hit) => hit,
+                    Answer::Barycentric(hit) => hit.map(|(hit, _)| hit),
+                    Answer::Mesh(hit) => hit.map(|(_, hit, _)| hit),
+                    // A bounding volume's interval: nothing more to compare.
+                    Answer::Interval(_) => continue,
+                    other => panic!("robust answered {other:?}"),
+                };
                 let Some(spans) = spans else { continue };
                 if let Answer::Spans(Ok(list)) = (spans.run)(&q) {
                     if let Some(hit) = closest {
@@ -402,4 +440,222 @@ fn triangle_and_box_queries_cover_every_kind_and_tie() {
     for q in boxes::FAMILY.queries().filter(|q| q.kind == "inside") {
         assert!((robust.run)(&q).is_hit(), "{q:?}");
     }
+}
+
+#[test]
+fn kdop_queries_are_conservative_and_cover_every_kind() {
+    let [robust, shared, any] =
+        ["robust", "shared", "any_hit"].map(|n| kdop::FAMILY.variant(n).unwrap());
+    for kind in kdop::KINDS {
+        let n = kdop::FAMILY.queries().filter(|q| q.kind == kind).count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    for q in kdop::FAMILY.queries() {
+        let answer = (robust.run)(&q);
+        // The shared per-ray values give the very same interval.
+        let (Answer::Interval(a), Answer::Interval(b)) = (&answer, (shared.run)(&q)) else {
+            panic!("{q:?}: not an interval");
+        };
+        assert_eq!(
+            a.map(|(t0, t1)| (t0.to_bits(), t1.to_bits())),
+            b.map(|(t0, t1)| (t0.to_bits(), t1.to_bits())),
+            "{q:?}"
+        );
+        assert_eq!((any.run)(&q).is_hit(), answer.is_hit(), "{q:?}");
+        // Rays aimed at enclosed points, or starting at one, hit what the
+        // k-DOP bounds: a conservative bound never rejects them.
+        if matches!(q.kind, "aimed" | "inside" | "vertex" | "flat") {
+            assert!(answer.is_hit(), "{q:?}");
+        }
+    }
+    // Exactly parallel to a box axis: the origin's side of that slab decides
+    // (outside by 4 half-sizes or more, or at an enclosed point's level).
+    let (mut outside, mut level) = (0, 0);
+    for q in kdop::FAMILY.queries().filter(|q| q.kind == "parallel") {
+        let (o, d) = (q.ray.origin(), q.ray.direction());
+        let j = (0..3).find(|&j| d[j] == 0.0).expect("a zero component");
+        let out = o[j] < q.kdop.lo()[j] || o[j] > q.kdop.hi()[j];
+        assert_eq!((robust.run)(&q).is_hit(), !out, "{q:?}");
+        if out {
+            outside += 1;
+        } else {
+            level += 1;
+        }
+    }
+    assert!(outside >= 30 && level >= 30, "{outside} {level}");
+    // The flat k-DOPs have a slab of (nearly) zero thickness on z: only the
+    // enclosure's outward rounding, γ₅·|z| and a next_up/next_down on each
+    // side, about 2·(5 + 2)·2⁻²⁴·|z| ≈ 8.3·10⁻⁷·|z| in all; 10⁻⁵ leaves a
+    // factor of ten (and the 1 covers z near 0).
+    for q in kdop::FAMILY.queries().filter(|q| q.kind == "flat") {
+        let (lo, hi) = (q.kdop.lo()[2], q.kdop.hi()[2]);
+        assert!(hi - lo <= 1e-5 * (1.0 + hi.abs()), "{q:?}");
+    }
+}
+
+#[test]
+fn the_meshes_are_closed_outward_octahedra() {
+    for m in &MESHES {
+        for [a, b, c] in INDICES {
+            let [a, b, c] = [a, b, c].map(|k| d3(m.vertices[k as usize]));
+            let normal = b.sub(a).cross(c.sub(a));
+            let centroid = D3([0, 1, 2].map(|i| (a.0[i] + b.0[i] + c.0[i]) / 3.0));
+            assert!(
+                normal.dot(centroid.sub(d3(m.centre))) > 0.0,
+                "a face faces inward"
+            );
+        }
+        // Closed: every edge is shared by exactly two faces, in opposite
+        // directions.
+        for [a, b, c] in INDICES {
+            for (p, q) in [(a, b), (b, c), (c, a)] {
+                let twins = INDICES
+                    .iter()
+                    .filter(|f| (0..3).any(|k| f[k] == q && f[(k + 1) % 3] == p))
+                    .count();
+                assert_eq!(twins, 1, "edge {p}-{q}");
+            }
+        }
+        let far = m
+            .vertices
+            .iter()
+            .map(|v| d3(*v).sub(d3(m.centre)).length())
+            .fold(0.0, f64::max);
+        assert!((far / f64::from(m.radius) - 1.0).abs() < 0.05, "{far}");
+    }
+}
+
+#[test]
+fn mesh_queries_are_watertight_and_cover_every_kind() {
+    let [robust, each] = ["robust", "for_each_hit"].map(|n| mesh::FAMILY.variant(n).unwrap());
+    for kind in mesh::KINDS {
+        let n = mesh::FAMILY.queries().filter(|q| q.kind == kind).count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    let (mut through_edges, mut from_inside) = (0, 0);
+    for q in mesh::FAMILY.queries() {
+        let Answer::Crossings(crossings) = (each.run)(&q) else {
+            panic!("{q:?}: no crossings");
+        };
+        // The closest hit is the first crossing.
+        let Answer::Mesh(closest) = (robust.run)(&q) else {
+            panic!("{q:?}: no mesh answer");
+        };
+        let first = crossings
+            .as_slice()
+            .iter()
+            .map(|c| c.1)
+            .fold(f32::INFINITY, f32::min);
+        assert_eq!(
+            closest.map(|(_, hit, _)| hit.t),
+            (crossings.count > 0).then_some(first),
+            "{q:?}"
+        );
+        let count = crossings.count;
+        match q.kind {
+            // A line from outside a closed mesh crosses it an even number of
+            // times, whatever edges or vertices it goes through (a ray that
+            // only touches the silhouette crosses it none).
+            "aimed" | "edge" | "vertex" | "general" => {
+                assert!(count == 0 || count == 2, "{count} crossings: {q:?}");
+                through_edges += u32::from(q.kind != "aimed" && count == 2);
+            }
+            // From inside, exactly once, through an edge or vertex too.
+            "inside" | "edge_inside" => {
+                assert_eq!(count, 1, "{q:?}");
+                from_inside += 1;
+            }
+            _ => {}
+        }
+    }
+    assert!(
+        through_edges >= 100 && from_inside >= 200,
+        "{through_edges} {from_inside}"
+    );
+}
+
+#[cfg(feature = "polyhedron")]
+#[test]
+fn polyhedron_queries_cover_every_kind_and_hit_from_inside() {
+    use rayhit_corpus::polyhedron;
+    let robust = polyhedron::FAMILY.variant("robust").unwrap();
+    for kind in polyhedron::KINDS {
+        let n = polyhedron::FAMILY
+            .queries()
+            .filter(|q| q.kind == kind)
+            .count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    for q in polyhedron::FAMILY.queries() {
+        assert_ne!(q.polyhedron, polyhedron::unit(), "{q:?}");
+        assert_eq!(q.polyhedron.len(), polyhedron::PLANES, "{q:?}");
+        // (Parallel rays run along an axis on purpose.)
+        if q.kind != "parallel" {
+            assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+        }
+        // Aimed at a point near the centre, or starting there: a hit.
+        if matches!(q.kind, "aimed" | "inside") {
+            assert!((robust.run)(&q).is_hit(), "{q:?}");
+        }
+    }
+}
+
+#[cfg(feature = "instance")]
+#[test]
+fn oriented_box_queries_cover_every_kind_and_hit_from_inside() {
+    use rayhit_corpus::oriented_box;
+    let robust = oriented_box::FAMILY.variant("robust").unwrap();
+    for kind in oriented_box::KINDS {
+        let n = oriented_box::FAMILY
+            .queries()
+            .filter(|q| q.kind == kind)
+            .count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    let mut turned = 0;
+    for q in oriented_box::FAMILY.queries() {
+        assert_ne!(q.obox, oriented_box::unit(), "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+        // Aimed at a point of the box, or starting at one: a hit; passing
+        // 2 r or more from the centre: a miss.
+        let hit = (robust.run)(&q).is_hit();
+        match q.kind {
+            "aimed" | "inside" => assert!(hit, "{q:?}"),
+            "beside" => assert!(!hit, "{q:?}"),
+            _ => {}
+        }
+        // Most boxes are turned off the axes (M not diagonal).
+        let m = q.obox.linear();
+        turned += usize::from(m.x_axis.y != 0.0 || m.x_axis.z != 0.0 || m.y_axis.z != 0.0);
+    }
+    assert!(turned >= 800, "{turned}");
+}
+
+#[cfg(feature = "polygon")]
+#[test]
+fn polygon_queries_cover_every_kind_and_hit_inside() {
+    use rayhit_corpus::polygon;
+    let robust = polygon::FAMILY.variant("robust").unwrap();
+    for kind in polygon::KINDS {
+        let n = polygon::FAMILY.queries().filter(|q| q.kind == kind).count();
+        assert!(n >= 100, "{kind}: {n}");
+    }
+    let (mut one_sided, mut aimed, mut aimed_hits) = (0, 0, 0);
+    for q in polygon::FAMILY.queries() {
+        assert_ne!(q.polygon, polygon::unit(), "{q:?}");
+        assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+        let culls = q.polygon.as_polygon().is_one_sided();
+        let back = q.polygon.normal().dot(q.ray.direction()) > 0.0;
+        if q.kind == "aimed" && !(culls && back) {
+            aimed += 1;
+            aimed_hits += usize::from((robust.run)(&q).is_hit());
+        }
+        one_sided += usize::from(culls);
+    }
+    // Aimed well inside and not culled: a hit, but for the odd far ray
+    // nearly in the plane, whose f32 rounding (2⁻²⁴ of D) moves the
+    // crossing by more than the margin (query 332: D/r = 2²¹, 1.3° off the
+    // plane; the watertight triangles of its fan miss it too).
+    assert!(aimed_hits * 100 >= aimed * 98, "{aimed_hits} of {aimed}");
+    assert!((150..400).contains(&one_sided), "{one_sided}");
 }

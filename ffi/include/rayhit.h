@@ -57,10 +57,15 @@
 #define RH_SHAPE_BOX 4
 
 /**
+ * Tag of a slab record: `rh_shape.data.slab`.
+ */
+#define RH_SHAPE_SLAB 5
+
+/**
  * Flag: cull back faces. A ray crossing the surface along its normal (from
  * the inside of the half-space, for a plane; from behind the winding, for a
  * triangle) does not hit it. Taken by planes and triangles; any other
- * family refuses it with `RH_ERR_BAD_FLAGS`.
+ * family (spheres, boxes, slabs) refuses it with `RH_ERR_BAD_FLAGS`.
  */
 #define RH_FLAG_ONE_SIDED (1 << 0)
 
@@ -70,7 +75,7 @@
  * The payload is sized for the largest fixed-size closed form planned (a
  * quadric's ten coefficients), with room to spare, so that families added
  * later fit in the same 56-byte record (a triangle takes 9 words, a box
- * 6); families with variable-size data (polygons, CSG programs) will carry
+ * 6, a slab 5); families with variable-size data (polygons, CSG programs) will carry
  * a pointer and a count in it.
  */
 #define RH_SHAPE_PAYLOAD_WORDS 12
@@ -81,8 +86,8 @@
  *
  * The values are stable and grouped by what was refused: 2-15 the call's
  * own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
- * family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes;
- * later families take the next blocks). Each value of a family's block is
+ * family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes,
+ * 112 slabs; later families take the next blocks). Each value of a family's block is
  * one of rayhit's typed constructor errors for that family.
  *
  * A call checks its inputs in a documented order (see `rh_intersect`) and
@@ -248,6 +253,32 @@ enum rh_status
    * accepted).
    */
   RH_ERR_BOX_INVERTED = 99,
+  /**
+   * A component of the slab's normal is NaN or infinite.
+   */
+  RH_ERR_SLAB_NORMAL_NOT_FINITE = 112,
+  /**
+   * The slab's normal is the zero vector.
+   */
+  RH_ERR_SLAB_NORMAL_ZERO = 113,
+  /**
+   * The slab's `lo` or `hi` is NaN or infinite (`hi` is checked first).
+   */
+  RH_ERR_SLAB_BOUND_NOT_FINITE = 114,
+  /**
+   * A face of the slab, `normal . p = hi` or `= lo`, lies farther than
+   * `MAX_COORD` from the origin.
+   */
+  RH_ERR_SLAB_FACE_TOO_FAR = 115,
+  /**
+   * A non-zero component of the slab's normal is below 2^-100 of the
+   * largest: f32 cannot carry the tilt it gives the faces.
+   */
+  RH_ERR_SLAB_NORMAL_SKEWED = 116,
+  /**
+   * `lo > hi`: the slab would be empty (`lo == hi` is accepted).
+   */
+  RH_ERR_SLAB_INVERTED = 117,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -369,6 +400,34 @@ typedef struct rh_box {
 } rh_box;
 
 /**
+ * The solid slab `lo <= normal . p <= hi` between two parallel planes
+ * (`normal` of any non-zero length; `lo == hi` is a single plane, as a
+ * solid of zero thickness). Takes no flags.
+ *
+ * A ray from outside hits the face it enters by (normal -normal at `lo`,
+ * +normal at `hi`), one from inside the face it leaves by; a ray parallel
+ * to the faces misses. Validated on every call, in this order: `normal`
+ * finite, `hi` finite, `normal` not zero and no non-zero component below
+ * 2^-100 of the largest, the face `normal . p = hi` within 2^40 of the
+ * origin, `lo` finite, the face `normal . p = lo` within 2^40, and
+ * `lo <= hi`.
+ */
+typedef struct rh_slab {
+  /**
+   * The normal n, pointing from the `lo` face to the `hi` face.
+   */
+  struct rh_vec3 normal;
+  /**
+   * The lower bound of n . p.
+   */
+  float lo;
+  /**
+   * The upper bound of n . p.
+   */
+  float hi;
+} rh_slab;
+
+/**
  * The parameters of a shape: the member named by `rh_shape.tag`.
  *
  * Only that member is read, so only it need be initialised. `words` fixes
@@ -392,6 +451,10 @@ typedef union rh_shape_data {
    */
   struct rh_box box;
   /**
+   * With `RH_SHAPE_SLAB`.
+   */
+  struct rh_slab slab;
+  /**
    * The payload as raw words; no family reads it.
    */
   uint32_t words[RH_SHAPE_PAYLOAD_WORDS];
@@ -408,7 +471,7 @@ typedef union rh_shape_data {
 typedef struct rh_shape {
   /**
    * `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, `RH_SHAPE_TRIANGLE`,
-   * `RH_SHAPE_BOX`: which member of `data`.
+   * `RH_SHAPE_BOX`, `RH_SHAPE_SLAB`: which member of `data`.
    * Any other value is `RH_ERR_UNKNOWN_TAG`.
    */
   uint32_t tag;
@@ -504,8 +567,8 @@ extern "C" {
  * 4. the ray: `RH_ERR_RAY_*`;
  * 5. each shape in index order: `RH_ERR_UNKNOWN_TAG`,
  *    `RH_ERR_NOT_COMPILED_IN`, `RH_ERR_BAD_FLAGS`, then the family's
- *    `RH_ERR_SPHERE_*`, `RH_ERR_PLANE_*`, `RH_ERR_TRIANGLE_*` or
- *    `RH_ERR_BOX_*`.
+ *    `RH_ERR_SPHERE_*`, `RH_ERR_PLANE_*`, `RH_ERR_TRIANGLE_*`,
+ *    `RH_ERR_BOX_*` or `RH_ERR_SLAB_*`.
  *
  * Every shape is validated on every call, so an invalid one fails the call
  * whatever the ray; `rh_shape_check` finds which. `count` = 0 is a miss.
@@ -635,6 +698,28 @@ rh_status rh_box_intersect(const struct rh_box *box,
                            float t_min,
                            float t_max,
                            struct rh_hit *out_hit);
+
+/**
+ * The closest hit of `ray` on one slab within (`t_min`, `t_max`): the
+ * face it enters by, or (from inside) the face it leaves by.
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+ * or the first error, checked as `rh_intersect` checks them: the pointers
+ * in parameter order, the range, the ray, then `RH_ERR_NOT_COMPILED_IN`
+ * (a library built without slabs) and the `RH_ERR_SLAB_*` errors in the
+ * order `rh_slab` documents. The same answer as `rh_intersect` on a
+ * one-element array.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `slab` and `ray` for
+ * reading, `out_hit` for writing and not overlapping them.
+ */
+rh_status rh_slab_intersect(const struct rh_slab *slab,
+                            const struct rh_ray *ray,
+                            float t_min,
+                            float t_max,
+                            struct rh_hit *out_hit);
 
 /**
  * Validates one shape record as every query does: `RH_OK` if it is valid,

@@ -12,7 +12,7 @@
 //!   ([`rh_intersect`]), whether any shape is crossed ([`rh_any_hit`]), one
 //!   call per family on its own parameters ([`rh_sphere_intersect`],
 //!   [`rh_plane_intersect`], [`rh_triangle_intersect`],
-//!   [`rh_box_intersect`]), and the validation of a record alone
+//!   [`rh_box_intersect`], [`rh_slab_intersect`]), and the validation of a record alone
 //!   ([`rh_shape_check`]).
 //! - **Statuses** ([`status`]): every call returns an [`rh_status`]: a hit,
 //!   a miss, or the reason its input was refused. Shapes and rays go through
@@ -32,6 +32,7 @@
 //! | `plane` | yes | planes (`rayhit/plane`) |
 //! | `triangle` | yes | triangles (`rayhit/triangle`) |
 //! | `box` | yes | axis-aligned boxes (`rayhit/box`) |
+//! | `slab` | yes | slabs between two parallel planes (`rayhit/slab`) |
 //! | `panic-handler` | yes | the library's own trapping `#[panic_handler]`, for the static library |
 //! | `std` | no | links std, for host programs that use the rlib; implies std's panic handler |
 //!
@@ -54,12 +55,12 @@ pub mod status;
 
 pub use query::{
     rh_any_hit, rh_box_intersect, rh_family_available, rh_intersect, rh_plane_intersect,
-    rh_shape_check, rh_sphere_intersect, rh_status_name, rh_triangle_intersect,
+    rh_shape_check, rh_slab_intersect, rh_sphere_intersect, rh_status_name, rh_triangle_intersect,
 };
 pub use record::{
-    rh_box, rh_hit, rh_plane, rh_ray, rh_shape, rh_shape_data, rh_sphere, rh_triangle, rh_vec3,
-    RH_FLAG_ONE_SIDED, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE,
-    RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
+    rh_box, rh_hit, rh_plane, rh_ray, rh_shape, rh_shape_data, rh_slab, rh_sphere, rh_triangle,
+    rh_vec3, RH_FLAG_ONE_SIDED, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS,
+    RH_SHAPE_PLANE, RH_SHAPE_SLAB, RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
 };
 pub use status::rh_status;
 

@@ -10,8 +10,9 @@
 use core::ffi::c_char;
 
 use crate::record::{
-    rh_box, rh_hit, rh_plane, rh_ray, rh_shape, rh_sphere, rh_triangle, validate_range, Shape,
-    RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PLANE, RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
+    rh_box, rh_hit, rh_plane, rh_ray, rh_shape, rh_slab, rh_sphere, rh_triangle, validate_range,
+    Shape, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PLANE, RH_SHAPE_SLAB, RH_SHAPE_SPHERE,
+    RH_SHAPE_TRIANGLE,
 };
 use crate::status::rh_status::{self, *};
 use rayhit::{Interval, Ray};
@@ -23,6 +24,7 @@ impl Input for rh_sphere {}
 impl Input for rh_plane {}
 impl Input for rh_triangle {}
 impl Input for rh_box {}
+impl Input for rh_slab {}
 
 /// `RH_ERR_NULL_POINTER` or `RH_ERR_MISALIGNED` for a pointer the call
 /// dereferences.
@@ -215,8 +217,8 @@ unsafe fn respond(outcome: Result<Option<rh_hit>, rh_status>, out_hit: *mut rh_h
 /// 4. the ray: `RH_ERR_RAY_*`;
 /// 5. each shape in index order: `RH_ERR_UNKNOWN_TAG`,
 ///    `RH_ERR_NOT_COMPILED_IN`, `RH_ERR_BAD_FLAGS`, then the family's
-///    `RH_ERR_SPHERE_*`, `RH_ERR_PLANE_*`, `RH_ERR_TRIANGLE_*` or
-///    `RH_ERR_BOX_*`.
+///    `RH_ERR_SPHERE_*`, `RH_ERR_PLANE_*`, `RH_ERR_TRIANGLE_*`,
+///    `RH_ERR_BOX_*` or `RH_ERR_SLAB_*`.
 ///
 /// Every shape is validated on every call, so an invalid one fails the call
 /// whatever the ray; `rh_shape_check` finds which. `count` = 0 is a miss.
@@ -401,6 +403,32 @@ pub unsafe extern "C" fn rh_box_intersect(
     unsafe { intersect_one(r#box, ray, t_min, t_max, out_hit, |b| b.validate(0)) }
 }
 
+/// The closest hit of `ray` on one slab within (`t_min`, `t_max`): the
+/// face it enters by, or (from inside) the face it leaves by.
+///
+/// Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+/// or the first error, checked as `rh_intersect` checks them: the pointers
+/// in parameter order, the range, the ray, then `RH_ERR_NOT_COMPILED_IN`
+/// (a library built without slabs) and the `RH_ERR_SLAB_*` errors in the
+/// order `rh_slab` documents. The same answer as `rh_intersect` on a
+/// one-element array.
+///
+/// # Safety
+///
+/// Pointers that pass the checks must be valid: `slab` and `ray` for
+/// reading, `out_hit` for writing and not overlapping them.
+#[no_mangle]
+pub unsafe extern "C" fn rh_slab_intersect(
+    slab: *const rh_slab,
+    ray: *const rh_ray,
+    t_min: f32,
+    t_max: f32,
+    out_hit: *mut rh_hit,
+) -> rh_status {
+    // SAFETY: forwarded from this function's contract.
+    unsafe { intersect_one(slab, ray, t_min, t_max, out_hit, |s| s.validate(0)) }
+}
+
 /// Validates one shape record as every query does: `RH_OK` if it is valid,
 /// else `RH_ERR_NULL_POINTER`, `RH_ERR_MISALIGNED`, `RH_ERR_UNKNOWN_TAG`,
 /// `RH_ERR_NOT_COMPILED_IN`, `RH_ERR_BAD_FLAGS` or the family's error, in
@@ -434,6 +462,7 @@ pub extern "C" fn rh_family_available(tag: u32) -> bool {
         || (tag == RH_SHAPE_PLANE && cfg!(feature = "plane"))
         || (tag == RH_SHAPE_TRIANGLE && cfg!(feature = "triangle"))
         || (tag == RH_SHAPE_BOX && cfg!(feature = "box"))
+        || (tag == RH_SHAPE_SLAB && cfg!(feature = "slab"))
 }
 
 /// The name of the status whose value is `status`, as the header spells it

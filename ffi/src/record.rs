@@ -12,7 +12,8 @@ use rayhit::glam::Vec3;
     feature = "sphere",
     feature = "plane",
     feature = "triangle",
-    feature = "box"
+    feature = "box",
+    feature = "slab"
 ))]
 use rayhit::Surface;
 use rayhit::{Hit, Interval, Ray};
@@ -39,10 +40,13 @@ pub const RH_SHAPE_TRIANGLE: u32 = 3;
 /// Tag of an axis-aligned box record: `rh_shape.data.box`.
 pub const RH_SHAPE_BOX: u32 = 4;
 
+/// Tag of a slab record: `rh_shape.data.slab`.
+pub const RH_SHAPE_SLAB: u32 = 5;
+
 /// Flag: cull back faces. A ray crossing the surface along its normal (from
 /// the inside of the half-space, for a plane; from behind the winding, for a
 /// triangle) does not hit it. Taken by planes and triangles; any other
-/// family refuses it with `RH_ERR_BAD_FLAGS`.
+/// family (spheres, boxes, slabs) refuses it with `RH_ERR_BAD_FLAGS`.
 pub const RH_FLAG_ONE_SIDED: u32 = 1 << 0;
 
 /// The size of a shape record's payload in 32-bit words: 12 (48 bytes).
@@ -50,7 +54,7 @@ pub const RH_FLAG_ONE_SIDED: u32 = 1 << 0;
 /// The payload is sized for the largest fixed-size closed form planned (a
 /// quadric's ten coefficients), with room to spare, so that families added
 /// later fit in the same 56-byte record (a triangle takes 9 words, a box
-/// 6); families with variable-size data (polygons, CSG programs) will carry
+/// 6, a slab 5); families with variable-size data (polygons, CSG programs) will carry
 /// a pointer and a count in it.
 pub const RH_SHAPE_PAYLOAD_WORDS: usize = 12;
 
@@ -152,6 +156,28 @@ pub struct rh_box {
     pub max: rh_vec3,
 }
 
+/// The solid slab `lo <= normal . p <= hi` between two parallel planes
+/// (`normal` of any non-zero length; `lo == hi` is a single plane, as a
+/// solid of zero thickness). Takes no flags.
+///
+/// A ray from outside hits the face it enters by (normal -normal at `lo`,
+/// +normal at `hi`), one from inside the face it leaves by; a ray parallel
+/// to the faces misses. Validated on every call, in this order: `normal`
+/// finite, `hi` finite, `normal` not zero and no non-zero component below
+/// 2^-100 of the largest, the face `normal . p = hi` within 2^40 of the
+/// origin, `lo` finite, the face `normal . p = lo` within 2^40, and
+/// `lo <= hi`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_slab {
+    /// The normal n, pointing from the `lo` face to the `hi` face.
+    pub normal: rh_vec3,
+    /// The lower bound of n . p.
+    pub lo: f32,
+    /// The upper bound of n . p.
+    pub hi: f32,
+}
+
 /// The parameters of a shape: the member named by `rh_shape.tag`.
 ///
 /// Only that member is read, so only it need be initialised. `words` fixes
@@ -167,6 +193,8 @@ pub union rh_shape_data {
     pub triangle: rh_triangle,
     /// With `RH_SHAPE_BOX`.
     pub r#box: rh_box,
+    /// With `RH_SHAPE_SLAB`.
+    pub slab: rh_slab,
     /// The payload as raw words; no family reads it.
     pub words: [u32; RH_SHAPE_PAYLOAD_WORDS],
 }
@@ -181,7 +209,7 @@ pub union rh_shape_data {
 #[derive(Clone, Copy)]
 pub struct rh_shape {
     /// `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, `RH_SHAPE_TRIANGLE`,
-    /// `RH_SHAPE_BOX`: which member of `data`.
+    /// `RH_SHAPE_BOX`, `RH_SHAPE_SLAB`: which member of `data`.
     /// Any other value is `RH_ERR_UNKNOWN_TAG`.
     pub tag: u32,
     /// `RH_FLAG_*` bits the family takes; 0 for none. Others are
@@ -228,6 +256,7 @@ const _: () = {
     assert!(size_of::<rh_plane>() == 16 && align_of::<rh_plane>() == 4);
     assert!(size_of::<rh_triangle>() == 36 && align_of::<rh_triangle>() == 4);
     assert!(size_of::<rh_box>() == 24 && align_of::<rh_box>() == 4);
+    assert!(size_of::<rh_slab>() == 20 && align_of::<rh_slab>() == 4);
     assert!(size_of::<rh_shape_data>() == 4 * RH_SHAPE_PAYLOAD_WORDS);
     assert!(size_of::<rh_shape>() == 56 && align_of::<rh_shape>() == 4);
     assert!(size_of::<rh_hit>() == 40 && align_of::<rh_hit>() == 4);
@@ -313,6 +342,19 @@ impl rh_shape {
         }
     }
 
+    /// A slab record, its payload's other words zero.
+    pub fn slab(slab: rh_slab) -> rh_shape {
+        let mut data = rh_shape_data {
+            words: [0; RH_SHAPE_PAYLOAD_WORDS],
+        };
+        data.slab = slab;
+        rh_shape {
+            tag: RH_SHAPE_SLAB,
+            flags: 0,
+            data,
+        }
+    }
+
     /// The validated shape, or why not: in this order, an unknown tag, a
     /// family not compiled in, flags the family does not take, and the
     /// family constructor's error.
@@ -321,7 +363,8 @@ impl rh_shape {
     ///
     /// The member of `data` that `tag` names must be initialised (a record
     /// made by [`rh_shape::sphere`], [`rh_shape::plane`],
-    /// [`rh_shape::triangle`] or [`rh_shape::aabb`], or filled in by C as
+    /// [`rh_shape::triangle`], [`rh_shape::aabb`] or [`rh_shape::slab`], or
+    /// filled in by C as
     /// `rh_shape` documents).
     pub(crate) unsafe fn validate(&self) -> Result<Shape, rh_status> {
         match self.tag {
@@ -335,6 +378,8 @@ impl rh_shape {
             RH_SHAPE_TRIANGLE => unsafe { self.data.triangle }.validate(self.flags),
             // SAFETY: as above, for the box member.
             RH_SHAPE_BOX => unsafe { self.data.r#box }.validate(self.flags),
+            // SAFETY: as above, for the slab member.
+            RH_SHAPE_SLAB => unsafe { self.data.slab }.validate(self.flags),
             _ => Err(RH_ERR_UNKNOWN_TAG),
         }
     }
@@ -346,7 +391,8 @@ impl rh_shape {
         feature = "sphere",
         feature = "plane",
         feature = "triangle",
-        feature = "box"
+        feature = "box",
+        feature = "slab"
     )),
     allow(dead_code)
 )]
@@ -440,6 +486,24 @@ impl rh_box {
     }
 }
 
+impl rh_slab {
+    /// The validated slab (slabs take no flags), or the status of the
+    /// refusal: `RH_ERR_NOT_COMPILED_IN` without the `slab` feature.
+    pub(crate) fn validate(&self, flags: u32) -> Result<Shape, rh_status> {
+        #[cfg(feature = "slab")]
+        {
+            check_flags(flags, 0)?;
+            let slab = rayhit::Slab::new(self.normal.into(), self.lo, self.hi)?;
+            Ok(Shape::Slab(slab))
+        }
+        #[cfg(not(feature = "slab"))]
+        {
+            let _ = (self, flags);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    }
+}
+
 /// A validated shape of any family compiled in.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Shape {
@@ -455,6 +519,9 @@ pub(crate) enum Shape {
     /// An axis-aligned box.
     #[cfg(feature = "box")]
     Aabb(rayhit::Aabb),
+    /// A slab.
+    #[cfg(feature = "slab")]
+    Slab(rayhit::Slab),
 }
 
 impl Shape {
@@ -464,7 +531,8 @@ impl Shape {
             feature = "sphere",
             feature = "plane",
             feature = "triangle",
-            feature = "box"
+            feature = "box",
+            feature = "slab"
         )),
         allow(unused_variables)
     )]
@@ -478,6 +546,8 @@ impl Shape {
             Shape::Triangle(t) => t.closest_hit(ray, range),
             #[cfg(feature = "box")]
             Shape::Aabb(b) => b.closest_hit(ray, range),
+            #[cfg(feature = "slab")]
+            Shape::Slab(s) => s.closest_hit(ray, range),
         }
     }
 
@@ -487,7 +557,8 @@ impl Shape {
             feature = "sphere",
             feature = "plane",
             feature = "triangle",
-            feature = "box"
+            feature = "box",
+            feature = "slab"
         )),
         allow(unused_variables)
     )]
@@ -501,6 +572,8 @@ impl Shape {
             Shape::Triangle(t) => t.any_hit(ray, range),
             #[cfg(feature = "box")]
             Shape::Aabb(b) => b.any_hit(ray, range),
+            #[cfg(feature = "slab")]
+            Shape::Slab(s) => s.any_hit(ray, range),
         }
     }
 }

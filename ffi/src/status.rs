@@ -7,8 +7,8 @@ use core::ffi::CStr;
 ///
 /// The values are stable and grouped by what was refused: 2-15 the call's
 /// own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
-/// family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes;
-/// later families take the next blocks). Each value of a family's block is
+/// family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes,
+/// 112 slabs; later families take the next blocks). Each value of a family's block is
 /// one of rayhit's typed constructor errors for that family.
 ///
 /// A call checks its inputs in a documented order (see `rh_intersect`) and
@@ -110,6 +110,21 @@ pub enum rh_status {
     /// `min` exceeds `max` on some axis (`min == max`, a flat box, is
     /// accepted).
     RH_ERR_BOX_INVERTED = 99,
+
+    /// A component of the slab's normal is NaN or infinite.
+    RH_ERR_SLAB_NORMAL_NOT_FINITE = 112,
+    /// The slab's normal is the zero vector.
+    RH_ERR_SLAB_NORMAL_ZERO = 113,
+    /// The slab's `lo` or `hi` is NaN or infinite (`hi` is checked first).
+    RH_ERR_SLAB_BOUND_NOT_FINITE = 114,
+    /// A face of the slab, `normal . p = hi` or `= lo`, lies farther than
+    /// `MAX_COORD` from the origin.
+    RH_ERR_SLAB_FACE_TOO_FAR = 115,
+    /// A non-zero component of the slab's normal is below 2^-100 of the
+    /// largest: f32 cannot carry the tilt it gives the faces.
+    RH_ERR_SLAB_NORMAL_SKEWED = 116,
+    /// `lo > hi`: the slab would be empty (`lo == hi` is accepted).
+    RH_ERR_SLAB_INVERTED = 117,
 }
 
 use rh_status::*;
@@ -152,6 +167,12 @@ impl rh_status {
             97 => RH_ERR_BOX_MAX_NOT_FINITE,
             98 => RH_ERR_BOX_TOO_FAR,
             99 => RH_ERR_BOX_INVERTED,
+            112 => RH_ERR_SLAB_NORMAL_NOT_FINITE,
+            113 => RH_ERR_SLAB_NORMAL_ZERO,
+            114 => RH_ERR_SLAB_BOUND_NOT_FINITE,
+            115 => RH_ERR_SLAB_FACE_TOO_FAR,
+            116 => RH_ERR_SLAB_NORMAL_SKEWED,
+            117 => RH_ERR_SLAB_INVERTED,
             _ => return None,
         })
     }
@@ -198,6 +219,12 @@ impl rh_status {
             RH_ERR_BOX_MAX_NOT_FINITE => c"RH_ERR_BOX_MAX_NOT_FINITE",
             RH_ERR_BOX_TOO_FAR => c"RH_ERR_BOX_TOO_FAR",
             RH_ERR_BOX_INVERTED => c"RH_ERR_BOX_INVERTED",
+            RH_ERR_SLAB_NORMAL_NOT_FINITE => c"RH_ERR_SLAB_NORMAL_NOT_FINITE",
+            RH_ERR_SLAB_NORMAL_ZERO => c"RH_ERR_SLAB_NORMAL_ZERO",
+            RH_ERR_SLAB_BOUND_NOT_FINITE => c"RH_ERR_SLAB_BOUND_NOT_FINITE",
+            RH_ERR_SLAB_FACE_TOO_FAR => c"RH_ERR_SLAB_FACE_TOO_FAR",
+            RH_ERR_SLAB_NORMAL_SKEWED => c"RH_ERR_SLAB_NORMAL_SKEWED",
+            RH_ERR_SLAB_INVERTED => c"RH_ERR_SLAB_INVERTED",
         }
     }
 }
@@ -275,6 +302,28 @@ impl From<rayhit::AabbError> for rh_status {
             E::MaxNotFinite => RH_ERR_BOX_MAX_NOT_FINITE,
             E::TooFar => RH_ERR_BOX_TOO_FAR,
             E::Inverted => RH_ERR_BOX_INVERTED,
+        }
+    }
+}
+
+/// Each of rayhit's slab errors has its status, the face planes' errors
+/// included (no wildcard at either level, as above). Which face a plane
+/// error came from is not part of the status: the `hi` face is checked
+/// before the `lo` face.
+#[cfg(feature = "slab")]
+impl From<rayhit::SlabError> for rh_status {
+    fn from(error: rayhit::SlabError) -> rh_status {
+        use rayhit::PlaneError as P;
+        use rayhit::SlabError as E;
+        match error {
+            E::Inverted => RH_ERR_SLAB_INVERTED,
+            E::Plane(plane) => match plane {
+                P::NormalNotFinite => RH_ERR_SLAB_NORMAL_NOT_FINITE,
+                P::NormalZero => RH_ERR_SLAB_NORMAL_ZERO,
+                P::OffsetNotFinite => RH_ERR_SLAB_BOUND_NOT_FINITE,
+                P::OffsetTooFar => RH_ERR_SLAB_FACE_TOO_FAR,
+                P::NormalSkewed => RH_ERR_SLAB_NORMAL_SKEWED,
+            },
         }
     }
 }

@@ -10,13 +10,15 @@
 //! 1. the scale s = 2^k, k in [−20, 40] (1 byte), and the number of records
 //!    n in [0, 8] (1 byte);
 //! 2. each record's kind (1 byte) and contents: all 56 bytes raw (tag and
-//!    flags too); a tag among 0–5 and `u32::MAX` with raw flags and payload;
+//!    flags too); a tag among 0–6 and `u32::MAX` with raw flags and payload;
 //!    a plausible sphere (centre in s·[−1, 1]³, radius s·2^−j·[1, 2]),
 //!    plane (a normal in [−1, 1]³ through a point in s·[−1, 1]³), triangle
 //!    (vertices in a cube of side s·2^−j somewhere in s·[−1, 1]³, or, one
 //!    time in three, sharing an edge with the previous triangle, reversed,
-//!    as a mesh does), or box (centre in s·[−1, 1]³, half-sizes
-//!    s·2^−j·[0, 1], one axis flat one time in eight), each with flags 0
+//!    as a mesh does), box (centre in s·[−1, 1]³, half-sizes
+//!    s·2^−j·[0, 1], one axis flat one time in eight), or slab (a normal in
+//!    [−1, 1]³ around a point in s·[−1, 1]³, thickness s·2^−j·[0, 1]),
+//!    each with flags 0
 //!    three times in four, else `RH_FLAG_ONE_SIDED` or raw;
 //! 3. the ray: raw f32 bits in raw mode, else an origin in 2s·[−1, 1]³ aimed
 //!    at a record's point (one time in two: a sphere's centre, a point of a
@@ -30,9 +32,9 @@
 //! # Invariants
 //!
 //! For `rh_intersect`, `rh_any_hit`, `rh_shape_check` and, on each record,
-//! `rh_sphere_intersect`, `rh_plane_intersect`, `rh_triangle_intersect` or
-//! `rh_box_intersect` (by its tag; any other tag's payload read as a
-//! sphere):
+//! `rh_sphere_intersect`, `rh_plane_intersect`, `rh_triangle_intersect`,
+//! `rh_box_intersect` or `rh_slab_intersect` (by its tag; any other tag's
+//! payload read as a sphere):
 //!
 //! - the status is the oracle's: the first refusal in the documented order
 //!   (pointers, count, range, ray, then each record's tag, flags and
@@ -60,20 +62,20 @@ use libfuzzer_sys::fuzz_target;
 use rayhit::glam::Vec3;
 use rayhit::math::Libm;
 use rayhit::{
-    normal_tolerance, Aabb, AabbError, Hit, Interval, Plane, PlaneError, Ray, RayError, Sphere,
-    SphereError, Surface, Triangle, TriangleError,
+    normal_tolerance, Aabb, AabbError, Hit, Interval, Plane, PlaneError, Ray, RayError, Slab,
+    SlabError, Sphere, SphereError, Surface, Triangle, TriangleError,
 };
 use rayhit_ffi::{
     rh_any_hit, rh_box, rh_box_intersect, rh_family_available, rh_hit, rh_intersect, rh_plane,
-    rh_plane_intersect, rh_ray, rh_shape, rh_shape_check, rh_sphere, rh_sphere_intersect,
-    rh_status, rh_status_name, rh_triangle, rh_triangle_intersect, rh_vec3, RH_FLAG_ONE_SIDED,
-    RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SPHERE,
-    RH_SHAPE_TRIANGLE,
+    rh_plane_intersect, rh_ray, rh_shape, rh_shape_check, rh_slab, rh_slab_intersect, rh_sphere,
+    rh_sphere_intersect, rh_status, rh_status_name, rh_triangle, rh_triangle_intersect, rh_vec3,
+    RH_FLAG_ONE_SIDED, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE,
+    RH_SHAPE_SLAB, RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
 };
 use rayhit_fuzz::{check_hit, is_raw_mode, position3, pow2, Bytes};
 use rayhit_reference::{
-    boxes as box_reference, plane as plane_reference, sphere as sphere_reference,
-    triangle as triangle_reference,
+    boxes as box_reference, plane as plane_reference, slab as slab_reference,
+    sphere as sphere_reference, triangle as triangle_reference,
 };
 
 use rh_status::*;
@@ -166,23 +168,24 @@ fn decode(data: &[u8]) -> Case {
     // edge with.
     let mut last_triangle: Option<[[f32; 3]; 3]> = None;
     for _ in 0..n {
-        let (record, point) = match b.choice(12) {
+        let (record, point) = match b.choice(13) {
             0 => {
                 let mut r = blank(b.word(), b.word());
                 r.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
                 (r, None)
             }
             1 => {
-                const TAGS: [u32; 7] = [
+                const TAGS: [u32; 8] = [
                     0,
                     RH_SHAPE_SPHERE,
                     RH_SHAPE_PLANE,
                     RH_SHAPE_TRIANGLE,
                     RH_SHAPE_BOX,
-                    5,
+                    RH_SHAPE_SLAB,
+                    6,
                     u32::MAX,
                 ];
-                let tag = TAGS[usize::from(b.choice(7))];
+                let tag = TAGS[usize::from(b.choice(8))];
                 let mut r = blank(tag, u32::from(b.choice(4)));
                 r.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
                 (r, None)
@@ -241,6 +244,20 @@ fn decode(data: &[u8]) -> Case {
                     v2: vec3(vertices[2]),
                 };
                 (rh_shape::triangle(triangle, flags(&mut b)), Some(point))
+            }
+            12 => {
+                let normal = Vec3::from(b.signed3().map(|x| x as f32));
+                let p0 = Vec3::from(position3(b.signed3().map(|x| x * scale)));
+                let level = normal.dot(p0);
+                let half = (scale * pow2(-i32::from(b.choice(21))) * b.unit()) as f32
+                    * rayhit::math::max_abs(normal);
+                let mut record = rh_shape::slab(rh_slab {
+                    normal: vec3(normal.to_array()),
+                    lo: level - half,
+                    hi: level + half,
+                });
+                record.flags = flags(&mut b);
+                (record, Some(p0))
             }
             _ => {
                 let centre = b.signed3().map(|x| x * scale);
@@ -396,6 +413,19 @@ fn box_status(e: AabbError) -> rh_status {
     }
 }
 
+/// The header's status for each of rayhit's slab errors, its faces' plane
+/// errors included.
+fn slab_status(e: SlabError) -> rh_status {
+    match e {
+        SlabError::Inverted => RH_ERR_SLAB_INVERTED,
+        SlabError::Plane(PlaneError::NormalNotFinite) => RH_ERR_SLAB_NORMAL_NOT_FINITE,
+        SlabError::Plane(PlaneError::NormalZero) => RH_ERR_SLAB_NORMAL_ZERO,
+        SlabError::Plane(PlaneError::OffsetNotFinite) => RH_ERR_SLAB_BOUND_NOT_FINITE,
+        SlabError::Plane(PlaneError::OffsetTooFar) => RH_ERR_SLAB_FACE_TOO_FAR,
+        SlabError::Plane(PlaneError::NormalSkewed) => RH_ERR_SLAB_NORMAL_SKEWED,
+    }
+}
+
 /// A record validated by rayhit's constructors, with the raw parameters the
 /// reference measures distances from.
 enum Valid {
@@ -403,6 +433,7 @@ enum Valid {
     Plane(Plane, [f32; 4]),
     Triangle(Triangle, [[f32; 3]; 3]),
     Box(Aabb, [f32; 3], [f32; 3]),
+    Slab(Slab, [f32; 3], f32, f32),
 }
 
 impl Valid {
@@ -412,6 +443,7 @@ impl Valid {
             Valid::Plane(p, _) => p,
             Valid::Triangle(t, _) => t,
             Valid::Box(b, ..) => b,
+            Valid::Slab(s, ..) => s,
         }
     }
 
@@ -426,6 +458,7 @@ impl Valid {
             // how far inside the point is).
             Valid::Triangle(_, vertices) => triangle_reference::distance_to_plane(p, vertices),
             Valid::Box(_, min, max) => box_reference::distance_to_surface(p, min, max),
+            Valid::Slab(_, n, lo, hi) => slab_reference::distance_to_surface(p, n, lo, hi),
         }
     }
 }
@@ -453,6 +486,19 @@ fn triangle_of(record: &rh_shape) -> rh_triangle {
 fn box_of(record: &rh_shape) -> rh_box {
     // SAFETY: as in `sphere_of`.
     unsafe { record.data.r#box }
+}
+
+/// The slab of a record's payload (whatever its tag).
+fn slab_of(record: &rh_shape) -> rh_slab {
+    // SAFETY: as in `sphere_of`.
+    unsafe { record.data.slab }
+}
+
+fn make_slab(s: &rh_slab) -> Result<Valid, rh_status> {
+    let n = [s.normal.x, s.normal.y, s.normal.z];
+    Slab::new(n.into(), s.lo, s.hi)
+        .map(|slab| Valid::Slab(slab, n, s.lo, s.hi))
+        .map_err(slab_status)
 }
 
 fn make_sphere(s: &rh_sphere) -> Result<Valid, rh_status> {
@@ -505,6 +551,8 @@ fn validate(record: &rh_shape) -> Result<Valid, rh_status> {
         RH_SHAPE_TRIANGLE => make_triangle(&triangle_of(record), record.flags),
         RH_SHAPE_BOX if record.flags != 0 => Err(RH_ERR_BAD_FLAGS),
         RH_SHAPE_BOX => make_box(&box_of(record)),
+        RH_SHAPE_SLAB if record.flags != 0 => Err(RH_ERR_BAD_FLAGS),
+        RH_SHAPE_SLAB => make_slab(&slab_of(record)),
         _ => Err(RH_ERR_UNKNOWN_TAG),
     }
 }
@@ -820,7 +868,7 @@ fn check(case: &Case) {
             rh_family_available(record.tag),
             matches!(
                 record.tag,
-                RH_SHAPE_SPHERE | RH_SHAPE_PLANE | RH_SHAPE_TRIANGLE | RH_SHAPE_BOX
+                RH_SHAPE_SPHERE | RH_SHAPE_PLANE | RH_SHAPE_TRIANGLE | RH_SHAPE_BOX | RH_SHAPE_SLAB
             ),
             "rh_family_available({})",
             record.tag
@@ -852,6 +900,13 @@ fn check(case: &Case) {
             let status =
                 unsafe { rh_box_intersect(&aabb, ray, range.min, range.max, out.pointer()) };
             ("rh_box_intersect", status, oracle)
+        } else if record.tag == RH_SHAPE_SLAB {
+            let slab = slab_of(record);
+            let oracle = oracle.and_then(|ray| Ok((ray, make_slab(&slab)?)));
+            // SAFETY: as above.
+            let status =
+                unsafe { rh_slab_intersect(&slab, ray, range.min, range.max, out.pointer()) };
+            ("rh_slab_intersect", status, oracle)
         } else if record.tag == RH_SHAPE_PLANE {
             let plane = plane_of(record);
             let oracle = oracle.and_then(|ray| Ok((ray, make_plane(&plane, record.flags)?)));

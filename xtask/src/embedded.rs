@@ -38,8 +38,12 @@ use std::time::{Duration, Instant};
 /// across the images instead.
 const PEERS: [&str; 1] = ["parry3d"];
 
-/// Longest a QEMU run may take (the M0 takes about a minute).
-const QEMU_TIMEOUT: Duration = Duration::from_secs(600);
+/// Longest a QEMU run may take: a guard against a hung image, not a
+/// budget. The M0 image runs about 1.3·10¹¹ instructions (each query is
+/// timed R = 257 times; the k-DOP and mesh families are 40 % of it): over
+/// three minutes on an idle core, twenty on two cores shared with other
+/// builds.
+const QEMU_TIMEOUT: Duration = Duration::from_secs(1800);
 
 /// One firmware image: a target and a feature set.
 struct Image {

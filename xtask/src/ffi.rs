@@ -74,10 +74,11 @@ const HOST_FEATURE_SETS: &[&[&str]] = &[
         "triangle,panic-handler",
     ],
     &["--no-default-features", "--features", "box,panic-handler"],
+    &["--no-default-features", "--features", "slab,panic-handler"],
     &[
         "--no-default-features",
         "--features",
-        "std,sphere,plane,triangle,box",
+        "std,sphere,plane,triangle,box,slab",
     ],
 ];
 
@@ -213,7 +214,7 @@ pub fn run(args: &[String]) -> Result {
     step("C host test (gcc, AddressSanitizer, UBSan)");
     // RH_TEST_FAMILIES: the families each library holds, as bits 1 << tag.
     for (sphere_only, families, name) in [
-        (false, "30", "host_test"),
+        (false, "62", "host_test"),
         (true, "2", "host_test_sphere_only"),
     ] {
         let binary = paths.out.join(name);
@@ -246,7 +247,7 @@ pub fn run(args: &[String]) -> Result {
             .args(M4F_FLAGS)
             .args(["-ffunction-sections", "-fdata-sections"])
             .args(["--specs=rdimon.specs", "-nostartfiles"])
-            .arg("-DRH_TEST_FAMILIES=30")
+            .arg("-DRH_TEST_FAMILIES=62")
             .arg("-I")
             .arg(paths.ffi.join("include"))
             .arg("-I")

@@ -20,12 +20,14 @@ const TARGETS: [&str; 3] = [
 
 /// Feature sets of the probe, by the name the CSV gives them. `hw-sqrt` is
 /// built only for the hard-float target, the one where it changes anything.
-const SETS: [(&str, &str); 6] = [
+const SETS: [(&str, &str); 8] = [
     ("sphere", "sphere"),
     ("sphere,hw-sqrt", "sphere,hw-sqrt"),
     ("sphere,plane", "sphere,plane"),
     ("triangle", "triangle"),
     ("box", "box"),
+    ("slab", "slab"),
+    ("kdop", "kdop"),
     ("default", "rayhit-default"),
 ];
 

@@ -20,11 +20,13 @@ _Static_assert(sizeof(rh_sphere) == 16, "rh_sphere is 16 bytes");
 _Static_assert(sizeof(rh_plane) == 16, "rh_plane is 16 bytes");
 _Static_assert(sizeof(rh_triangle) == 36, "rh_triangle is 36 bytes");
 _Static_assert(sizeof(rh_box) == 24, "rh_box is 24 bytes");
+_Static_assert(sizeof(rh_slab) == 20, "rh_slab is 20 bytes");
 _Static_assert(sizeof(rh_box) <= sizeof(rh_shape_data) &&
-                   sizeof(rh_triangle) <= sizeof(rh_shape_data),
+                   sizeof(rh_triangle) <= sizeof(rh_shape_data) &&
+                   sizeof(rh_slab) <= sizeof(rh_shape_data),
                "the new families fit in the payload");
 _Static_assert(RH_SHAPE_SPHERE == 1 && RH_SHAPE_PLANE == 2 && RH_SHAPE_TRIANGLE == 3 &&
-                   RH_SHAPE_BOX == 4,
+                   RH_SHAPE_BOX == 4 && RH_SHAPE_SLAB == 5,
                "the tags");
 _Static_assert(sizeof(rh_shape_data) == 4 * RH_SHAPE_PAYLOAD_WORDS, "payload size");
 _Static_assert(sizeof(rh_shape) == 56, "rh_shape is 56 bytes");
@@ -163,6 +165,15 @@ static rh_box box_of(float x0, float y0, float z0, float x1, float y1, float z1)
     return b;
 }
 
+static rh_slab slab_of(float a, float b, float c, float lo, float hi)
+{
+    rh_slab s;
+    s.normal = vec_of(a, b, c);
+    s.lo = lo;
+    s.hi = hi;
+    return s;
+}
+
 /* Records as C programs write them: zero-filled, then the named member. */
 static rh_shape sphere_record(rh_sphere s)
 {
@@ -199,6 +210,15 @@ static rh_shape box_record(rh_box b)
     memset(&shape, 0, sizeof shape);
     shape.tag = RH_SHAPE_BOX;
     shape.data.box = b;
+    return shape;
+}
+
+static rh_shape slab_record(rh_slab slab)
+{
+    rh_shape shape;
+    memset(&shape, 0, sizeof shape);
+    shape.tag = RH_SHAPE_SLAB;
+    shape.data.slab = slab;
     return shape;
 }
 
@@ -305,6 +325,20 @@ static rh_status box_intersect(rh_tally *t, const rh_box *b, const rh_ray *ray, 
     return s;
 }
 
+static rh_status slab_intersect(rh_tally *t, const rh_slab *slab, const rh_ray *ray, float t_min,
+                                float t_max, rh_hit *out)
+{
+    rh_hit local = sentinel();
+    rh_status s = rh_slab_intersect(slab, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_slab_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
 /* Every query function on one shape record, which must give `want`. */
 static void every_query(rh_tally *t, const rh_shape *shape, const rh_ray *ray, float t_min,
                         float t_max, rh_status want, const char *what)
@@ -326,6 +360,9 @@ static void every_query(rh_tally *t, const rh_shape *shape, const rh_ray *ray, f
     }
     if (shape->tag == RH_SHAPE_BOX && shape->flags == 0) {
         STATUS(t, box_intersect(t, &shape->data.box, ray, t_min, t_max, NULL), want, what);
+    }
+    if (shape->tag == RH_SHAPE_SLAB && shape->flags == 0) {
+        STATUS(t, slab_intersect(t, &shape->data.slab, ray, t_min, t_max, NULL), want, what);
     }
 }
 
@@ -385,6 +422,12 @@ static void check_names(rh_tally *t)
         {RH_ERR_BOX_MAX_NOT_FINITE, 97, "RH_ERR_BOX_MAX_NOT_FINITE"},
         {RH_ERR_BOX_TOO_FAR, 98, "RH_ERR_BOX_TOO_FAR"},
         {RH_ERR_BOX_INVERTED, 99, "RH_ERR_BOX_INVERTED"},
+        {RH_ERR_SLAB_NORMAL_NOT_FINITE, 112, "RH_ERR_SLAB_NORMAL_NOT_FINITE"},
+        {RH_ERR_SLAB_NORMAL_ZERO, 113, "RH_ERR_SLAB_NORMAL_ZERO"},
+        {RH_ERR_SLAB_BOUND_NOT_FINITE, 114, "RH_ERR_SLAB_BOUND_NOT_FINITE"},
+        {RH_ERR_SLAB_FACE_TOO_FAR, 115, "RH_ERR_SLAB_FACE_TOO_FAR"},
+        {RH_ERR_SLAB_NORMAL_SKEWED, 116, "RH_ERR_SLAB_NORMAL_SKEWED"},
+        {RH_ERR_SLAB_INVERTED, 117, "RH_ERR_SLAB_INVERTED"},
     };
     size_t known = 0;
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
@@ -411,8 +454,10 @@ static void check_families(rh_tally *t)
           "rh_family_available(RH_SHAPE_TRIANGLE) matches RH_TEST_FAMILIES");
     CHECK(t, rh_family_available(RH_SHAPE_BOX) == has_family(RH_SHAPE_BOX),
           "rh_family_available(RH_SHAPE_BOX) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_SHAPE_SLAB) == has_family(RH_SHAPE_SLAB),
+          "rh_family_available(RH_SHAPE_SLAB) matches RH_TEST_FAMILIES");
     CHECK(t, !rh_family_available(0), "rh_family_available(0)");
-    CHECK(t, !rh_family_available(5), "rh_family_available(5)");
+    CHECK(t, !rh_family_available(6), "rh_family_available(6)");
     CHECK(t, !rh_family_available(UINT32_MAX), "rh_family_available(UINT32_MAX)");
 }
 
@@ -561,6 +606,44 @@ static void check_exact_answers(rh_tally *t)
            "beside the box: any hit");
     STATUS(t, rh_any_hit(shapes, 1, &edge, 0.0f, INFINITY), box_ok, "box along an edge: any hit");
 
+    /* A slab ahead, 4 <= z <= 6: its lower face, the same with the normal
+     * scaled, from inside the face it leaves by, parallel from inside a
+     * miss, and a slab of zero thickness. */
+    rh_slab shelf = slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f);
+    rh_status slab_ok = in_family(RH_SHAPE_SLAB, RH_OK);
+    STATUS(t, slab_intersect(t, &shelf, &ahead, 0.0f, INFINITY, &h), slab_ok, "slab ahead");
+    if (slab_ok == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == -1.0f && h.entering && h.shape == 0,
+              "slab ahead: t = 4, normal -z, entering");
+    }
+    rh_slab scaled = slab_of(0.0f, 0.0f, 2.0f, 8.0f, 12.0f);
+    STATUS(t, slab_intersect(t, &scaled, &ahead, 0.0f, INFINITY, &h), slab_ok,
+           "slab with a normal of length 2");
+    if (slab_ok == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.normal.z == -1.0f && h.entering,
+              "slab with a normal of length 2: t = 4, normal -z");
+    }
+    rh_ray up_inside = ray_of(0.0f, 0.0f, 5.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, slab_intersect(t, &shelf, &up_inside, 0.0f, INFINITY, &h), slab_ok,
+           "slab from inside");
+    if (slab_ok == RH_OK) {
+        CHECK(t, h.t == 1.0f && h.normal.z == 1.0f && !h.entering,
+              "slab from inside: t = 1, normal +z, leaving");
+    }
+    STATUS(t, slab_intersect(t, &shelf, &in_box, 0.0f, INFINITY, NULL),
+           in_family(RH_SHAPE_SLAB, RH_MISS), "parallel inside the slab");
+    shapes[0] = slab_record(shelf);
+    STATUS(t, rh_any_hit(shapes, 1, &in_box, 0.0f, INFINITY), in_family(RH_SHAPE_SLAB, RH_MISS),
+           "parallel inside the slab: any hit");
+    STATUS(t, rh_any_hit(shapes, 1, &ahead, 0.0f, INFINITY), slab_ok, "slab ahead: any hit");
+    rh_slab sheet = slab_of(0.0f, 0.0f, 1.0f, 5.0f, 5.0f);
+    STATUS(t, slab_intersect(t, &sheet, &ahead, 0.0f, INFINITY, &h), slab_ok,
+           "slab of zero thickness");
+    if (slab_ok == RH_OK) {
+        CHECK(t, h.t == 5.0f, "slab of zero thickness: t = 5");
+    }
+
     /* An empty array is a miss, with or without a pointer. */
     STATUS(t, intersect(t, NULL, 0, &ahead, 0.0f, INFINITY, NULL), RH_MISS, "no shapes, NULL");
     STATUS(t, intersect(t, shapes, 0, &ahead, 0.0f, INFINITY, NULL), RH_MISS, "no shapes");
@@ -597,6 +680,11 @@ static void check_exact_answers(rh_tally *t)
     garbage.data.box = crate;
     STATUS(t, rh_shape_check(&garbage), box_ok, "box in a record of 0xFF bytes");
     memset(&garbage, 0xFF, sizeof garbage);
+    garbage.tag = RH_SHAPE_SLAB;
+    garbage.flags = 0;
+    garbage.data.slab = shelf;
+    STATUS(t, rh_shape_check(&garbage), slab_ok, "slab in a record of 0xFF bytes");
+    memset(&garbage, 0xFF, sizeof garbage);
     garbage.tag = RH_SHAPE_TRIANGLE;
     garbage.flags = RH_FLAG_ONE_SIDED;
     garbage.data.triangle = tri;
@@ -625,6 +713,7 @@ static void check_pointers(rh_tally *t)
     rh_plane wall = plane_of(0.0f, 0.0f, -1.0f, 10.0f);
     rh_triangle tri = screen();
     rh_box crate = box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f);
+    rh_slab shelf = slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f);
     rh_shape shape = sphere_record(ball);
     rh_hit h = sentinel();
     unsigned char out_bytes[sizeof(rh_hit) + 8];
@@ -666,6 +755,12 @@ static void check_pointers(rh_tally *t)
            "rh_box_intersect(ray NULL)");
     STATUS(t, rh_box_intersect(&crate, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
            "rh_box_intersect(out_hit NULL)");
+    STATUS(t, slab_intersect(t, NULL, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_slab_intersect(slab NULL)");
+    STATUS(t, slab_intersect(t, &shelf, NULL, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_slab_intersect(ray NULL)");
+    STATUS(t, rh_slab_intersect(&shelf, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "rh_slab_intersect(out_hit NULL)");
     STATUS(t, rh_shape_check(NULL), RH_ERR_NULL_POINTER, "rh_shape_check(NULL)");
 
     /* Misaligned, each pointer of each function. */
@@ -704,6 +799,12 @@ static void check_pointers(rh_tally *t)
            RH_ERR_MISALIGNED, "rh_box_intersect(ray misaligned)");
     STATUS(t, rh_box_intersect(&crate, &ray, 0.0f, inf, misaligned_out), RH_ERR_MISALIGNED,
            "rh_box_intersect(out_hit misaligned)");
+    STATUS(t, slab_intersect(t, misaligned_copy(&shelf, sizeof shelf), &ray, 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "rh_slab_intersect(slab misaligned)");
+    STATUS(t, slab_intersect(t, &shelf, misaligned_copy(&ray, sizeof ray), 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "rh_slab_intersect(ray misaligned)");
+    STATUS(t, rh_slab_intersect(&shelf, &ray, 0.0f, inf, misaligned_out), RH_ERR_MISALIGNED,
+           "rh_slab_intersect(out_hit misaligned)");
     STATUS(t, rh_shape_check(misaligned_copy(&shape, sizeof shape)), RH_ERR_MISALIGNED,
            "rh_shape_check(misaligned)");
     /* A misaligned array is refused even when empty (it is not NULL). */
@@ -726,6 +827,8 @@ static void check_pointers(rh_tally *t)
            "triangle: ray NULL before the range and the flags");
     STATUS(t, rh_box_intersect(&crate, &ray, NAN, inf, misaligned_out), RH_ERR_MISALIGNED,
            "box: out_hit misaligned before the range");
+    STATUS(t, rh_slab_intersect(&shelf, NULL, NAN, inf, &h), RH_ERR_NULL_POINTER,
+           "slab: ray NULL before the range");
     CHECK(t, untouched(&h), "no write after RH_ERR_NULL_POINTER");
 }
 
@@ -797,6 +900,7 @@ static void check_ranges(rh_tally *t)
                                                vec_of(1.0f, -1.0f, 10.0f)),
                                    RH_FLAG_ONE_SIDED);
     rh_shape crate = box_record(box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f));
+    rh_shape shelf = slab_record(slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f));
     for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++) {
         rh_status want = ranges[i].want;
         every_query(t, &ball, &ray, ranges[i].t_min, ranges[i].t_max,
@@ -807,6 +911,8 @@ static void check_ranges(rh_tally *t)
                     want == RH_OK ? in_family(RH_SHAPE_TRIANGLE, RH_OK) : want, ranges[i].what);
         every_query(t, &crate, &ray, ranges[i].t_min, ranges[i].t_max,
                     want == RH_OK ? in_family(RH_SHAPE_BOX, RH_OK) : want, ranges[i].what);
+        every_query(t, &shelf, &ray, ranges[i].t_min, ranges[i].t_max,
+                    want == RH_OK ? in_family(RH_SHAPE_SLAB, RH_OK) : want, ranges[i].what);
     }
 }
 
@@ -864,6 +970,8 @@ static void check_rays(rh_tally *t)
                                                    vec_of(0.0f, 1.0f, 1.0f)),
                                        0);
     rh_shape bad_box = box_record(box_of(1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f));
+    rh_shape shelf = slab_record(slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f));
+    rh_shape bad_slab = slab_record(slab_of(0.0f, 0.0f, 1.0f, 6.0f, 4.0f));
     for (size_t i = 0; i < 13; i++) {
         rh_status want = wants[i];
         every_query(t, &ball, &rays[i], 0.0f, INFINITY,
@@ -874,11 +982,14 @@ static void check_rays(rh_tally *t)
                     want == RH_OK ? in_family(RH_SHAPE_TRIANGLE, RH_OK) : want, whats[i]);
         every_query(t, &crate, &rays[i], 0.0f, INFINITY,
                     want == RH_OK ? in_family(RH_SHAPE_BOX, RH_OK) : want, whats[i]);
+        every_query(t, &shelf, &rays[i], 0.0f, INFINITY,
+                    want == RH_OK ? in_family(RH_SHAPE_SLAB, RH_OK) : want, whats[i]);
         /* The ray is refused before the shapes. */
         if (want != RH_OK) {
             every_query(t, &bad, &rays[i], 0.0f, INFINITY, want, whats[i]);
             every_query(t, &bad_tri, &rays[i], 0.0f, INFINITY, want, whats[i]);
             every_query(t, &bad_box, &rays[i], 0.0f, INFINITY, want, whats[i]);
+            every_query(t, &bad_slab, &rays[i], 0.0f, INFINITY, want, whats[i]);
         }
     }
 }
@@ -886,12 +997,12 @@ static void check_rays(rh_tally *t)
 static void check_records(rh_tally *t)
 {
     const uint32_t S = RH_SHAPE_SPHERE, P = RH_SHAPE_PLANE, T = RH_SHAPE_TRIANGLE,
-                   B = RH_SHAPE_BOX;
+                   B = RH_SHAPE_BOX, L = RH_SHAPE_SLAB;
 
     /* Tags, then the family, then flags, then the parameters. */
     bad_record(t, tagged(0, 0), RH_ERR_UNKNOWN_TAG, "tag 0 (a zero-filled record)");
-    bad_record(t, tagged(5, 0), RH_ERR_UNKNOWN_TAG, "tag 5");
-    bad_record(t, tagged(RH_SHAPE_BOX + 1, RH_FLAG_ONE_SIDED), RH_ERR_UNKNOWN_TAG,
+    bad_record(t, tagged(6, 0), RH_ERR_UNKNOWN_TAG, "tag 6");
+    bad_record(t, tagged(RH_SHAPE_SLAB + 1, RH_FLAG_ONE_SIDED), RH_ERR_UNKNOWN_TAG,
                "tag after the last family");
     bad_record(t, tagged(UINT32_MAX, 0), RH_ERR_UNKNOWN_TAG, "tag UINT32_MAX");
     bad_record(t, tagged(7, 0xFF), RH_ERR_UNKNOWN_TAG, "unknown tag before flags");
@@ -928,6 +1039,14 @@ static void check_records(rh_tally *t)
     flagged_box = box_record(box_of(NAN, 0.0f, 0.0f, -1.0f, 0.0f, 0.0f));
     flagged_box.flags = RH_FLAG_ONE_SIDED;
     bad_record(t, flagged_box, in_family(B, RH_ERR_BAD_FLAGS), "box flags before corners");
+    rh_shape flagged_slab = slab_record(slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f));
+    flagged_slab.flags = RH_FLAG_ONE_SIDED;
+    bad_record(t, flagged_slab, in_family(L, RH_ERR_BAD_FLAGS), "one-sided slab");
+    flagged_slab.flags = 0x80000000u;
+    bad_record(t, flagged_slab, in_family(L, RH_ERR_BAD_FLAGS), "slab flag 31");
+    flagged_slab = slab_record(slab_of(NAN, 0.0f, 0.0f, 1.0f, 0.0f));
+    flagged_slab.flags = 2;
+    bad_record(t, flagged_slab, in_family(L, RH_ERR_BAD_FLAGS), "slab flags before normal");
 
     /* Spheres: every SphereError. */
     static const struct {
@@ -1085,6 +1204,46 @@ static void check_records(rh_tally *t)
         }
     }
 
+    /* Slabs: every SlabError, its faces' plane errors included, in the
+     * order normal finite, hi finite, normal zero, skew, the hi face's
+     * distance, lo finite, the lo face's distance, inversion. */
+    static const struct {
+        float n[3], lo, hi;
+        rh_status want;
+        const char *what;
+    } slabs[] = {
+        {{NAN, 0, 1}, 0, 1, RH_ERR_SLAB_NORMAL_NOT_FINITE, "normal x NaN"},
+        {{0, 0, INFINITY}, 0, 1, RH_ERR_SLAB_NORMAL_NOT_FINITE, "normal z inf"},
+        {{NAN, 0, 0}, NAN, NAN, RH_ERR_SLAB_NORMAL_NOT_FINITE, "normal before bounds"},
+        {{0, 1, 0}, 0, NAN, RH_ERR_SLAB_BOUND_NOT_FINITE, "hi NaN"},
+        {{0, 1, 0}, -INFINITY, 1, RH_ERR_SLAB_BOUND_NOT_FINITE, "lo -inf"},
+        {{0, 1, 0}, 2, INFINITY, RH_ERR_SLAB_BOUND_NOT_FINITE, "hi inf before inverted"},
+        {{0, 0, 0}, 0, NAN, RH_ERR_SLAB_BOUND_NOT_FINITE, "hi NaN before normal zero"},
+        {{0, 0, 0}, NAN, 1, RH_ERR_SLAB_NORMAL_ZERO, "normal zero before lo NaN"},
+        {{-0.0f, 0, -0.0f}, 0, 1, RH_ERR_SLAB_NORMAL_ZERO, "normal -0"},
+        {{1e-35f, 1, 0}, 0, 1, RH_ERR_SLAB_NORMAL_SKEWED, "x 1e-35 of y"},
+        {{0, 1, 0}, 0, PAST_MAX_COORD, RH_ERR_SLAB_FACE_TOO_FAR, "hi face at 2^41"},
+        {{0, 1, 0}, -PAST_MAX_COORD, 0, RH_ERR_SLAB_FACE_TOO_FAR, "lo face at -2^41"},
+        {{0, 1, 0}, PAST_MAX_COORD, 1, RH_ERR_SLAB_FACE_TOO_FAR, "lo face too far before inverted"},
+        {{0, 1e-30f, 0}, 0, 1e-17f, RH_ERR_SLAB_FACE_TOO_FAR, "tiny normal, far face"},
+        {{0, 1, 0}, 2, 1, RH_ERR_SLAB_INVERTED, "lo > hi"},
+        {{0, 0, -3}, 0, -0.5f, RH_ERR_SLAB_INVERTED, "lo > hi, normal -z"},
+        {{0, 1, 0}, 1, 1, RH_OK, "zero thickness"},
+        {{0, 1, 0}, -MAX_COORD, MAX_COORD, RH_OK, "faces at 2^40"},
+        {{1e-20f, 1, 1e-10f}, -1, 5, RH_OK, "x 1e-20 of y"},
+        {{1e-30f, 0, 0}, 0, 0, RH_OK, "tiny normal through the origin"},
+    };
+    for (size_t i = 0; i < sizeof slabs / sizeof slabs[0]; i++) {
+        rh_shape shape = slab_record(
+            slab_of(slabs[i].n[0], slabs[i].n[1], slabs[i].n[2], slabs[i].lo, slabs[i].hi));
+        rh_status want = in_family(L, slabs[i].want);
+        if (want == RH_OK) {
+            STATUS(t, rh_shape_check(&shape), RH_OK, slabs[i].what);
+        } else {
+            bad_record(t, shape, want, slabs[i].what);
+        }
+    }
+
     /* In an array, the first bad record in index order decides, whatever
      * the ray hits first, and rh_any_hit validates past its first hit. */
     rh_ray ray = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
@@ -1123,6 +1282,13 @@ static void check_records(rh_tally *t)
     STATUS(t, rh_any_hit(scene, 3, &ray, 0.0f, INFINITY),
            has_family(S) ? in_family(B, RH_ERR_BOX_INVERTED) : RH_ERR_NOT_COMPILED_IN,
            "rh_any_hit: bad box after a hit");
+    scene[2] = slab_record(slab_of(0.0f, 1.0f, 0.0f, 2.0f, 1.0f));
+    STATUS(t, intersect(t, scene, 3, &ray, 0.0f, INFINITY, NULL),
+           has_family(S) ? in_family(L, RH_ERR_SLAB_INVERTED) : RH_ERR_NOT_COMPILED_IN,
+           "bad slab after the hit");
+    STATUS(t, rh_any_hit(scene, 3, &ray, 0.0f, INFINITY),
+           has_family(S) ? in_family(L, RH_ERR_SLAB_INVERTED) : RH_ERR_NOT_COMPILED_IN,
+           "rh_any_hit: bad slab after a hit");
     /* A bad record after a triangle or box is hit, and a triangle or box
      * before a bad sphere. */
     scene[0] = box_record(crate);
@@ -1238,6 +1404,9 @@ void rh_check_vectors(rh_tally *t)
             } else if (vector_scene[i].tag == RH_SHAPE_BOX) {
                 got = box_intersect(t, &vector_scene[i].data.box, &ray, t_min, t_max, &h);
                 compare(t, c, "rh_box_intersect", got, &h, single, want);
+            } else if (vector_scene[i].tag == RH_SHAPE_SLAB) {
+                got = slab_intersect(t, &vector_scene[i].data.slab, &ray, t_min, t_max, &h);
+                compare(t, c, "rh_slab_intersect", got, &h, single, want);
             } else {
                 got = plane_intersect(t, &vector_scene[i].data.plane, vector_scene[i].flags, &ray, t_min, t_max,
                                       &h);

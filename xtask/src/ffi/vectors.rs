@@ -10,13 +10,14 @@
 use std::fmt::Write as _;
 
 use rayhit::glam::Vec3;
-use rayhit::{Aabb, Hit, Interval, Plane, Ray, Sphere, Surface, Triangle};
+use rayhit::{Aabb, Hit, Interval, Plane, Ray, Slab, Sphere, Surface, Triangle};
 
 /// The C API's tags (`RH_SHAPE_*` in `ffi/include/rayhit.h`).
 const TAG_SPHERE: u32 = 1;
 const TAG_PLANE: u32 = 2;
 const TAG_TRIANGLE: u32 = 3;
 const TAG_BOX: u32 = 4;
+const TAG_SLAB: u32 = 5;
 /// `RH_FLAG_ONE_SIDED`.
 const FLAG_ONE_SIDED: u32 = 1;
 /// `RH_SHAPE_PAYLOAD_WORDS`.
@@ -43,6 +44,11 @@ enum Shape {
         min: [f32; 3],
         max: [f32; 3],
     },
+    Slab {
+        normal: [f32; 3],
+        lo: f32,
+        hi: f32,
+    },
 }
 
 impl Shape {
@@ -66,6 +72,10 @@ impl Shape {
 
     fn aabb(min: [f32; 3], max: [f32; 3]) -> Shape {
         Shape::Box { min, max }
+    }
+
+    fn slab(normal: [f32; 3], lo: f32, hi: f32) -> Shape {
+        Shape::Slab { normal, lo, hi }
     }
 
     /// (tag, flags, payload words) of the C record.
@@ -103,6 +113,12 @@ impl Shape {
                 }
                 (TAG_BOX, 0, words)
             }
+            Shape::Slab { normal, lo, hi } => {
+                for (w, x) in words.iter_mut().zip(normal.iter().chain([&lo, &hi])) {
+                    *w = x.to_bits();
+                }
+                (TAG_SLAB, 0, words)
+            }
         }
     }
 
@@ -137,6 +153,10 @@ impl Shape {
                 Aabb::new(min.into(), max.into())
                     .map_err(|e| format!("test box {min:?} {max:?}: {e}"))?,
             ),
+            Shape::Slab { normal, lo, hi } => Box::new(
+                Slab::new(normal.into(), lo, hi)
+                    .map_err(|e| format!("test slab {normal:?} {lo} {hi}: {e}"))?,
+            ),
         })
     }
 
@@ -169,6 +189,18 @@ impl Shape {
                     let [a, b, c] = vertices.map(Vec3::from);
                     a + (b - a) * u + (c - a) * v
                 }
+            }
+            Shape::Slab { normal, lo, hi } => {
+                // The foot of the origin on a level between the faces (or
+                // exactly on one), moved within it.
+                let n = Vec3::from(normal);
+                let level = match rng.below(4) {
+                    0 => lo,
+                    1 => hi,
+                    _ => lo + (hi - lo) * rng.unit(),
+                };
+                let foot = origin - n * ((n.dot(origin) - level) / n.dot(n));
+                foot + rng.cube() * (1.0 + origin.length())
             }
             Shape::Box { min, max } => {
                 if rng.below(3) == 0 {
@@ -309,7 +341,8 @@ impl Rng {
 /// one-sided walls with unnormalised coefficients), far and tiny spheres
 /// with a huge ground sphere, exact ties between shapes, spheres alone at
 /// many scales, a scene of exactly `RH_MAX_SHAPES` shapes, closed triangle
-/// meshes, boxes, and every family together.
+/// meshes, boxes, every family together, slabs, and every family with a
+/// slab.
 fn scenes(rng: &mut Rng) -> Vec<Scene> {
     let room = Scene {
         name: "room",
@@ -460,7 +493,47 @@ fn scenes(rng: &mut Rng) -> Vec<Scene> {
         rays: 200,
         singles: true,
     };
-    vec![room, far, ties, balls, crowd, mesh, boxes, mixed]
+    // Slabs: axis-aligned and tilted, with unnormalised normals, thin and
+    // thick, one of zero thickness, one far off, and two that share a
+    // face; origins inside some of them, rays parallel to the axis-aligned
+    // ones (`query`'s axis directions).
+    let slabs = Scene {
+        name: "slabs",
+        shapes: vec![
+            Shape::slab([0.0, 0.0, 1.0], 4.0, 6.0),
+            Shape::slab([0.0, 2.0, 0.0], -1.0, 1.0),
+            Shape::slab([3.0, 0.0, 4.0], 20.0, 25.0),
+            Shape::slab([1.0, 1.0, 1.0], -30.0, -29.999),
+            Shape::slab([0.0, 0.0, -1.0], -8.0, -8.0),
+            Shape::slab([1.0e-3, 0.0, 0.0], 2.0e-3, 3.0e-3),
+            Shape::slab([0.0, 0.0, 1.0], 6.0, 7.0),
+            Shape::slab([-0.25, 0.5, 1.0], 1.0e4, 1.1e4),
+        ],
+        origins: (Vec3::new(-4.0, -3.0, -2.0), Vec3::new(4.0, 3.0, 5.0)),
+        rays: 300,
+        singles: true,
+    };
+    // Every family together, slabs too: along +z from the origin a slab's
+    // face at t = 8 ties with the box (index 1 still wins).
+    let mixed_slab = Scene {
+        name: "mixed_slab",
+        shapes: vec![
+            Shape::sphere([0.0, 0.0, 20.0], 2.0),
+            Shape::aabb([-1.0, -1.0, 8.0], [1.0, 1.0, 9.0]),
+            Shape::slab([0.0, 0.0, 1.0], 8.0, 12.0),
+            Shape::triangle(
+                [[-1.0, -1.0, 8.0], [0.0, 1.0, 8.0], [1.0, -1.0, 8.0]],
+                false,
+            ),
+            Shape::plane([0.0, 1.0, 0.0, 3.0], false),
+        ],
+        origins: (Vec3::new(-2.0, -2.0, -2.0), Vec3::new(2.0, 2.0, 2.0)),
+        rays: 120,
+        singles: true,
+    };
+    vec![
+        room, far, ties, balls, crowd, mesh, boxes, mixed, slabs, mixed_slab,
+    ]
 }
 
 /// A query on `scene`: an origin in its box (or inside one of its spheres),
@@ -478,6 +551,12 @@ fn query(scene: &Scene, rng: &mut Rng) -> Query {
                 // Inside the box (on a face, for a flat one).
                 let (lo, hi) = (Vec3::from(min), Vec3::from(max));
                 origin = rng.in_box((lo, hi));
+            }
+            Shape::Slab { normal, lo, hi } => {
+                // Between the faces (or on one), moved along them.
+                let n = Vec3::from(normal);
+                let level = lo + (hi - lo) * rng.unit();
+                origin -= n * ((n.dot(origin) - level) / n.dot(n));
             }
             _ => {}
         }
@@ -538,7 +617,7 @@ fn query(scene: &Scene, rng: &mut Rng) -> Query {
         };
     }
     // The exact tie: straight down the z axis from the origin.
-    if (scene.name == "ties" || scene.name == "mixed") && rng.below(4) == 0 {
+    if matches!(scene.name, "ties" | "mixed" | "mixed_slab") && rng.below(4) == 0 {
         return Query {
             origin: Vec3::ZERO,
             direction: Vec3::Z,

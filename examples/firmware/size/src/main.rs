@@ -32,7 +32,9 @@ fn main() -> ! {
     feature = "sphere",
     feature = "plane",
     feature = "triangle",
-    feature = "box"
+    feature = "box",
+    feature = "slab",
+    feature = "kdop"
 )))]
 fn probe(v: &[f32; 13]) {
     black_box(v);
@@ -42,10 +44,20 @@ fn probe(v: &[f32; 13]) {
     feature = "sphere",
     feature = "plane",
     feature = "triangle",
-    feature = "box"
+    feature = "box",
+    feature = "slab",
+    feature = "kdop"
 ))]
 fn probe(v: &[f32; 13]) {
-    use rayhit::{glam::Vec3, Interval, Ray, Surface};
+    #[cfg(any(
+        feature = "sphere",
+        feature = "plane",
+        feature = "triangle",
+        feature = "box",
+        feature = "slab"
+    ))]
+    use rayhit::Surface;
+    use rayhit::{glam::Vec3, Interval, Ray};
     let Ok(ray) = Ray::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])) else {
         return;
     };
@@ -72,6 +84,36 @@ fn probe(v: &[f32; 13]) {
             consume(aabb.closest_hit(&ray, Interval::POSITIVE));
         }
     }
+    #[cfg(feature = "slab")]
+    {
+        // −1 ≤ −z ≤ 1.
+        let normal = Vec3::new(v[10], v[11], v[12]);
+        if let Ok(slab) = rayhit::Slab::new(normal, v[12], v[9]) {
+            consume(slab.closest_hit(&ray, Interval::POSITIVE));
+        }
+    }
+    #[cfg(feature = "kdop")]
+    {
+        // A 14-DOP (the box axes and the four diagonals, as the corpus's),
+        // −1 ≤ Nᵢ·p ≤ 1, its per-ray values and its interval.
+        let (one, zero) = (v[9], v[6]);
+        let axes = rayhit::KdopAxes::new([
+            Vec3::new(one, zero, zero),
+            Vec3::new(zero, one, zero),
+            Vec3::new(zero, zero, one),
+            Vec3::new(one, one, one),
+            Vec3::new(one, -one, one),
+            Vec3::new(one, one, -one),
+            Vec3::new(-one, one, one),
+        ]);
+        if let (Ok(axes), Ok(kdop)) = (axes, rayhit::Kdop::new([v[12]; 7], [one; 7])) {
+            let per_ray = rayhit::KdopRay::new(&axes, &ray);
+            if let Some((t0, t1)) = kdop.interval(&per_ray, Interval::POSITIVE) {
+                black_box(t0);
+                black_box(t1);
+            }
+        }
+    }
 }
 
 /// Every field of the hit, as a firmware would use it, one scalar at a time
@@ -80,7 +122,8 @@ fn probe(v: &[f32; 13]) {
     feature = "sphere",
     feature = "plane",
     feature = "triangle",
-    feature = "box"
+    feature = "box",
+    feature = "slab"
 ))]
 fn consume(hit: Option<rayhit::Hit>) {
     if let Some(hit) = hit {
