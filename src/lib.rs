@@ -46,7 +46,9 @@
 //! | `box` | yes | [`Aabb`], the axis-aligned box by slabs |
 //! | `kdop` | yes | [`Kdop`] over shared [`KdopAxes`]: a conservative bounding volume of k slabs, with per-ray values shared by all k-DOPs ([`KdopRay`]) |
 //! | `slab` | yes | [`Slab`], the solid between two parallel planes (enables `plane`) |
-//! | `instance` | no | `Instance`: any surface through an affine map (ray into object space and back); with `box`, `OrientedBox` |
+//! | `polygon` | yes | [`Polygon`] (borrowed vertices) and [`OwnedPolygon`] (const-generic capacity): planar, convex or concave, watertight `robust` and the notes' `dominant_axis` |
+//! | `instance` | yes | [`Instance`]: any surface through an affine map (the ray into object space, t and the normal back); with `box`, [`OrientedBox`] |
+//! | `polyhedron` | yes | [`ConvexPolyhedron`]: up to N half-spaces, from planes or from points, with entering and exiting faces |
 //! | `micromath` | no | the approximate backend `math::Fast`, for explicit use |
 //! | `fast-math` | no | makes `math::Fast` the default backend |
 //! | `hw-sqrt` | no | `vsqrt.f32` for square roots on hard-float Cortex-M (same bits as libm) |
@@ -82,6 +84,10 @@ pub mod shapes;
 pub use budget::{Budget, Exhausted};
 pub use glam;
 pub use hit::{normal_tolerance, Full, Hit, Span, Spans};
+#[cfg(all(feature = "instance", feature = "box"))]
+pub use instance::OrientedBox;
+#[cfg(feature = "instance")]
+pub use instance::{Instance, InstanceError};
 pub use ray::{Interval, Ray, RayError, MAX_COORD};
 pub use shape::{Bounds, Solid, Surface};
 #[cfg(feature = "box")]
@@ -90,14 +96,10 @@ pub use shapes::boxes::{Aabb, AabbError};
 pub use shapes::kdop::{Kdop, KdopAxes, KdopError, KdopRay};
 #[cfg(feature = "plane")]
 pub use shapes::plane::{Plane, PlaneError};
-// (Glob re-exports while issue 4's new modules are written; made explicit
-// when they land.)
-#[cfg(feature = "instance")]
-pub use instance::*;
 #[cfg(feature = "polygon")]
-pub use shapes::polygon::*;
+pub use shapes::polygon::{OwnedPolygon, Polygon, PolygonError};
 #[cfg(feature = "polyhedron")]
-pub use shapes::polyhedron::*;
+pub use shapes::polyhedron::{ConvexPolyhedron, PolyhedronError, PolyhedronHit, PolyhedronSpan};
 #[cfg(feature = "slab")]
 pub use shapes::slab::{Slab, SlabError};
 #[cfg(feature = "sphere")]

@@ -8,10 +8,11 @@ mod common;
 
 use common::{closest_ts, per_scale, point_f64, ray_of, show, unit_defect, PerScale, SCALES};
 use rayhit::glam::{Mat3, Quat, Vec3};
+use rayhit::instance::{MAX_CONDITION, MAX_SCALE};
 use rayhit::math::Libm;
 use rayhit::{
     normal_tolerance, Aabb, Full, Hit, Instance, InstanceError, Interval, OrientedBox, Ray, Solid,
-    Spans, Sphere, Surface, MAX_CONDITION, MAX_COORD, MAX_SCALE,
+    Spans, Sphere, Surface, MAX_COORD,
 };
 use rayhit_reference::instance::{
     self as reference, box_distance_to_surface, ellipsoid_distance_to_surface, EllipsoidCase,

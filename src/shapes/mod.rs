@@ -6,12 +6,12 @@ pub mod boxes;
 pub mod kdop;
 #[cfg(feature = "plane")]
 pub mod plane;
-#[cfg(any(feature = "triangle", feature = "polygon"))]
-mod shear;
 #[cfg(feature = "polygon")]
 pub mod polygon;
 #[cfg(feature = "polyhedron")]
 pub mod polyhedron;
+#[cfg(any(feature = "triangle", feature = "polygon"))]
+mod shear;
 #[cfg(feature = "slab")]
 pub mod slab;
 #[cfg(feature = "sphere")]

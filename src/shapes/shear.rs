@@ -45,8 +45,12 @@ pub(crate) struct ShearedRay {
     pub(crate) axes: Axes,
     pub(crate) sx: f32,
     pub(crate) sy: f32,
+    // The depths and d_kz are the triangle's (its t interpolates them); the
+    // polygon takes t from its plane.
+    #[cfg_attr(not(feature = "triangle"), allow(dead_code))]
     pub(crate) dz: f32,
     /// 1/d_kz, rounded.
+    #[cfg_attr(not(feature = "triangle"), allow(dead_code))]
     pub(crate) inv_dz: f32,
 }
 
@@ -55,6 +59,7 @@ pub(crate) struct ShearedRay {
 pub(crate) struct Sheared {
     pub(crate) x: f32,
     pub(crate) y: f32,
+    #[cfg_attr(not(feature = "triangle"), allow(dead_code))]
     pub(crate) z: f32,
 }
 
