@@ -23,12 +23,13 @@
 //! Near the camera stand three balls, a crate (an [`Aabb`]), a pyramid of four
 //! [`Triangle`]s sharing edges, a star-shaped sign (a concave [`Polygon`]
 //! owning its ten vertices), a second crate turned about the vertical (an
-//! [`OrientedBox`]: the unit cube through an [`rayhit::Instance`]) and a
-//! one-sided wall (a [`Plane`]).
+//! [`OrientedBox`]: the unit cube through an [`rayhit::Instance`]), a cut
+//! gem (a [`ConvexPolyhedron`] of fourteen planes) and a one-sided wall (a
+//! [`Plane`]).
 
 use rayhit::glam::{vec3, Quat, Vec3};
 use rayhit::{
-    Aabb, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray, Sphere, Surface, Triangle,
+    Aabb, ConvexPolyhedron, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray, Sphere, Surface, Triangle,
 };
 use std::error::Error;
 use std::time::Instant;
@@ -80,6 +81,8 @@ enum Object {
     Box(Aabb),
     Polygon(OwnedPolygon<10>),
     OrientedBox(OrientedBox),
+    // Boxed: 480 bytes of planes would make every object that large.
+    Polyhedron(Box<ConvexPolyhedron<14>>),
 }
 
 impl Object {
@@ -100,6 +103,8 @@ impl Object {
             // The instance's robust form on both panels: its textbook form
             // (transform and slab test in plain f32) is a row of the report.
             (Object::OrientedBox(b), _) => b.closest_hit(ray, range),
+            (Object::Polyhedron(p), Variant::Robust) => p.closest_hit(ray, range),
+            (Object::Polyhedron(p), Variant::Naive) => p.closest_hit_naive(ray, range),
         }
     }
 
@@ -112,6 +117,7 @@ impl Object {
             (Object::Box(b), Variant::Robust) => b.any_hit(ray, range),
             (Object::Polygon(p), Variant::Robust) => p.any_hit(ray, range),
             (Object::OrientedBox(b), _) => b.any_hit(ray, range),
+            (Object::Polyhedron(p), Variant::Robust) => p.any_hit(ray, range),
             (_, Variant::Naive) => self.closest_hit(ray, range, variant).is_some(),
         }
     }
@@ -156,6 +162,13 @@ impl From<OrientedBox> for Object {
     /// Lets [`Scene::add`] take an oriented box as it is.
     fn from(oriented: OrientedBox) -> Object {
         Object::OrientedBox(oriented)
+    }
+}
+
+impl From<ConvexPolyhedron<14>> for Object {
+    /// Lets [`Scene::add`] take a polyhedron as it is.
+    fn from(polyhedron: ConvexPolyhedron<14>) -> Object {
+        Object::Polyhedron(Box::new(polyhedron))
     }
 }
 
@@ -404,6 +417,21 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
         OrientedBox::oriented_box(vec3(1.5, 0.3, 3.6), half, turned)?,
         WOOD,
     );
+    // A gem resting on the ground: a cube with its eight corners cut,
+    // fourteen half-spaces a·x + b·y + c·z + d ≤ 0 around `gem`.
+    let (gem, size) = (vec3(-0.9, 0.45, 4.6), 0.45);
+    let mut planes = Vec::new();
+    for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+        for n in [axis, -axis] {
+            planes.push([n.x, n.y, n.z, -(n.dot(gem) + size)]);
+        }
+    }
+    for k in 0..8 {
+        let sign = |bit: i32| if k & bit == 0 { 1.0 } else { -1.0 };
+        let n = vec3(sign(1), sign(2), sign(4)).normalize();
+        planes.push([n.x, n.y, n.z, -(n.dot(gem) + 0.75 * size * 3f32.sqrt() / 1.2)]);
+    }
+    scene.add(ConvexPolyhedron::<14>::from_planes(&planes)?, BLUE);
     scene.add(moon, MOON);
     Ok((scene, moon))
 }
