@@ -29,7 +29,8 @@
 
 use rayhit::glam::{vec3, Quat, Vec3};
 use rayhit::{
-    Aabb, ConvexPolyhedron, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray, Sphere, Surface, Triangle,
+    Aabb, ConvexPolyhedron, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray, Sphere, Surface,
+    Triangle,
 };
 use std::error::Error;
 use std::time::Instant;
@@ -419,7 +420,9 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
     );
     // A gem resting on the ground: a cube with its eight corners cut,
     // fourteen half-spaces a·x + b·y + c·z + d ≤ 0 around `gem`.
-    let (gem, size) = (vec3(-0.9, 0.45, 4.6), 0.45);
+    // Each corner is cut by the plane at 1.08·size from the centre along its
+    // diagonal (the corner itself is at √3·size).
+    let (gem, size, cut) = (vec3(-0.9, 0.45, 4.6), 0.45, 1.08 * 0.45);
     let mut planes = Vec::new();
     for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
         for n in [axis, -axis] {
@@ -429,7 +432,7 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
     for k in 0..8 {
         let sign = |bit: i32| if k & bit == 0 { 1.0 } else { -1.0 };
         let n = vec3(sign(1), sign(2), sign(4)).normalize();
-        planes.push([n.x, n.y, n.z, -(n.dot(gem) + 0.75 * size * 3f32.sqrt() / 1.2)]);
+        planes.push([n.x, n.y, n.z, -(n.dot(gem) + cut)]);
     }
     scene.add(ConvexPolyhedron::<14>::from_planes(&planes)?, BLUE);
     scene.add(moon, MOON);

@@ -5,9 +5,11 @@
 
 use rayhit::math::{Fast, Libm};
 use rayhit::{
-    Aabb, AabbError, Bounds, Budget, Exhausted, Full, Hit, Interval, Kdop, KdopAxes, KdopError,
-    KdopRay, MeshError, MeshHit, Plane, PlaneError, Ray, RayError, Slab, SlabError, Span, Spans,
-    Sphere, SphereError, Triangle, TriangleError, TriangleHit, TriangleMesh,
+    Aabb, AabbError, Bounds, Budget, ConvexPolyhedron, Exhausted, Full, Hit, Instance,
+    InstanceError, Interval, Kdop, KdopAxes, KdopError, KdopRay, MeshError, MeshHit, OrientedBox,
+    OwnedPolygon, Plane, PlaneError, Polygon, PolygonError, PolyhedronError, PolyhedronHit,
+    PolyhedronSpan, Ray, RayError, Slab, SlabError, Span, Spans, Sphere, SphereError, Triangle,
+    TriangleError, TriangleHit, TriangleMesh,
 };
 
 fn implements_format<T: defmt::Format + ?Sized>() {}
@@ -44,4 +46,14 @@ fn every_public_type_is_format() {
     implements_format::<KdopAxes<7>>();
     implements_format::<KdopRay<7>>();
     implements_format::<KdopError>();
+    implements_format::<Polygon<'static>>();
+    implements_format::<OwnedPolygon<8>>();
+    implements_format::<PolygonError>();
+    implements_format::<Instance<Sphere>>();
+    implements_format::<OrientedBox>();
+    implements_format::<InstanceError>();
+    implements_format::<ConvexPolyhedron<8>>();
+    implements_format::<PolyhedronHit>();
+    implements_format::<PolyhedronSpan>();
+    implements_format::<PolyhedronError>();
 }
