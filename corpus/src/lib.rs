@@ -61,7 +61,7 @@ pub mod boxes;
 pub mod kdop;
 #[cfg(feature = "mesh")]
 pub mod mesh;
-#[cfg(feature = "instance")]
+#[cfg(feature = "oriented_box")]
 pub mod oriented_box;
 #[cfg(feature = "plane")]
 pub mod plane;
@@ -340,7 +340,7 @@ pub fn visit(visitor: &mut impl Visitor) {
     visitor.family(&polygon::FAMILY);
     #[cfg(feature = "polyhedron")]
     visitor.family(&polyhedron::FAMILY);
-    #[cfg(feature = "instance")]
+    #[cfg(feature = "oriented_box")]
     visitor.family(&oriented_box::FAMILY);
 }
 

@@ -15,7 +15,7 @@
         feature = "mesh",
         feature = "polygon",
         feature = "polyhedron",
-        feature = "instance"
+        feature = "oriented_box"
     )),
     allow(dead_code)
 )]

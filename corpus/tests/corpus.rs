@@ -9,7 +9,10 @@ use rayhit::{Hit, Interval, Spans, Surface};
 use rayhit_corpus::boxes;
 use rayhit_corpus::kdop::{self, AXES};
 use rayhit_corpus::mesh::{self, INDICES, MESHES};
+use rayhit_corpus::oriented_box;
 use rayhit_corpus::plane::{self, PlaneQuery};
+use rayhit_corpus::polygon;
+use rayhit_corpus::polyhedron;
 use rayhit_corpus::sphere::{self, SphereQuery};
 use rayhit_corpus::triangle;
 use rayhit_corpus::{
@@ -56,18 +59,21 @@ fn every_family_has_enough_queries_and_unique_variant_names() {
     }
     let mut check = Check(Vec::new());
     visit(&mut check);
-    let mut expected = vec!["sphere", "plane", "triangle", "box", "slab", "kdop", "mesh"];
-    // The families of surfaces not in the default set, when named.
-    if cfg!(feature = "polygon") {
-        expected.push("polygon");
-    }
-    if cfg!(feature = "polyhedron") {
-        expected.push("polyhedron");
-    }
-    if cfg!(feature = "instance") {
-        expected.push("oriented_box");
-    }
-    assert_eq!(check.0, expected);
+    assert_eq!(
+        check.0,
+        [
+            "sphere",
+            "plane",
+            "triangle",
+            "box",
+            "slab",
+            "kdop",
+            "mesh",
+            "polygon",
+            "polyhedron",
+            "oriented_box"
+        ]
+    );
 }
 
 #[test]
@@ -93,6 +99,9 @@ fn the_corpus_and_its_digests_are_reproducible() {
         assert_eq!(boxes::query(i), boxes::query(i));
         assert_eq!(kdop::query(i), kdop::query(i));
         assert_eq!(mesh::query(i), mesh::query(i));
+        assert_eq!(polygon::query(i), polygon::query(i));
+        assert_eq!(polyhedron::query(i), polyhedron::query(i));
+        assert_eq!(oriented_box::query(i), oriented_box::query(i));
     }
     // Different variants answer differently somewhere (the digest is not
     // blind to the answers), and the two textbook sphere forms, which are
@@ -574,10 +583,8 @@ fn mesh_queries_are_watertight_and_cover_every_kind() {
     );
 }
 
-#[cfg(feature = "polyhedron")]
 #[test]
 fn polyhedron_queries_cover_every_kind_and_hit_from_inside() {
-    use rayhit_corpus::polyhedron;
     let robust = polyhedron::FAMILY.variant("robust").unwrap();
     for kind in polyhedron::KINDS {
         let n = polyhedron::FAMILY
@@ -600,10 +607,8 @@ fn polyhedron_queries_cover_every_kind_and_hit_from_inside() {
     }
 }
 
-#[cfg(feature = "instance")]
 #[test]
 fn oriented_box_queries_cover_every_kind_and_hit_from_inside() {
-    use rayhit_corpus::oriented_box;
     let robust = oriented_box::FAMILY.variant("robust").unwrap();
     for kind in oriented_box::KINDS {
         let n = oriented_box::FAMILY
@@ -631,10 +636,8 @@ fn oriented_box_queries_cover_every_kind_and_hit_from_inside() {
     assert!(turned >= 800, "{turned}");
 }
 
-#[cfg(feature = "polygon")]
 #[test]
 fn polygon_queries_cover_every_kind_and_hit_inside() {
-    use rayhit_corpus::polygon;
     let robust = polygon::FAMILY.variant("robust").unwrap();
     for kind in polygon::KINDS {
         let n = polygon::FAMILY.queries().filter(|q| q.kind == kind).count();

@@ -39,10 +39,10 @@ use std::time::{Duration, Instant};
 const PEERS: [&str; 1] = ["parry3d"];
 
 /// Longest a QEMU run may take: a guard against a hung image, not a
-/// budget. The M0 image runs about 1.3·10¹¹ instructions (each query is
-/// timed R = 257 times; the k-DOP and mesh families are 40 % of it): over
-/// three minutes on an idle core, twenty on two cores shared with other
-/// builds.
+/// budget. The M0 image runs about 2.5·10¹¹ instructions (each query is
+/// timed R = 257 times; the polyhedron family is 30 % of it, the mesh and
+/// the slab 13 % each): eight minutes of CPU time, fifteen on two cores
+/// shared with other builds.
 const QEMU_TIMEOUT: Duration = Duration::from_secs(1800);
 
 /// One firmware image: a target and a feature set.
@@ -260,8 +260,7 @@ fn build_images(out_dir: &Path) -> Result<Vec<PathBuf>> {
             build.args(["--features", image.features]);
         }
         util::run(&mut build)?;
-        let built = firmware_dir()
-            .join("target")
+        let built = util::target_dir(&firmware_dir())
             .join(image.target)
             .join("release/rayhit-firmware");
         let elf = out_dir.join(format!("{}.elf", image.label));

@@ -7,7 +7,7 @@
 //! flash profile (opt-level "s", LTO); each row is that set's `.text` and
 //! `.rodata` over the baseline, from `arm-none-eabi-size -A`.
 
-use crate::util::{output, root, run, Result};
+use crate::util::{output, root, run, target_dir, Result};
 use std::fmt::Write as _;
 use std::process::Command;
 
@@ -20,7 +20,7 @@ const TARGETS: [&str; 3] = [
 
 /// Feature sets of the probe, by the name the CSV gives them. `hw-sqrt` is
 /// built only for the hard-float target, the one where it changes anything.
-const SETS: [(&str, &str); 8] = [
+const SETS: [(&str, &str); 11] = [
     ("sphere", "sphere"),
     ("sphere,hw-sqrt", "sphere,hw-sqrt"),
     ("sphere,plane", "sphere,plane"),
@@ -28,6 +28,9 @@ const SETS: [(&str, &str); 8] = [
     ("box", "box"),
     ("slab", "slab"),
     ("kdop", "kdop"),
+    ("polygon", "polygon"),
+    ("polyhedron", "polyhedron"),
+    ("oriented_box", "oriented_box"),
     ("default", "rayhit-default"),
 ];
 
@@ -51,7 +54,7 @@ pub fn run_size() -> Result {
                 build.args(["--features", features]);
             }
             run(&mut build)?;
-            let elf = probe.join(format!("target/{target}/release/rayhit-size"));
+            let elf = target_dir(&probe).join(format!("{target}/release/rayhit-size"));
             sections(&output(
                 Command::new("arm-none-eabi-size").arg("-A").arg(&elf),
             )?)

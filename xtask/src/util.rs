@@ -1,6 +1,6 @@
 //! What both tasks need: the repository root and running commands.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The error every task returns: a sentence saying what failed.
@@ -12,6 +12,17 @@ pub fn root() -> PathBuf {
         .parent()
         .expect("xtask lives one level below the root")
         .to_path_buf()
+}
+
+/// Where cargo, run in `crate_dir`, puts that crate's build outputs:
+/// `CARGO_TARGET_DIR` if set (relative to `crate_dir`, as cargo resolves
+/// it there), else `crate_dir/target`. Looking anywhere else would copy a
+/// stale binary whenever `CARGO_TARGET_DIR` is set.
+pub fn target_dir(crate_dir: &Path) -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(dir) if !dir.is_empty() => crate_dir.join(dir),
+        _ => crate_dir.join("target"),
+    }
 }
 
 /// Runs `command`, echoing it, and fails unless it exits with status 0.

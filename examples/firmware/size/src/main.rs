@@ -34,7 +34,10 @@ fn main() -> ! {
     feature = "triangle",
     feature = "box",
     feature = "slab",
-    feature = "kdop"
+    feature = "kdop",
+    feature = "polygon",
+    feature = "polyhedron",
+    feature = "oriented_box"
 )))]
 fn probe(v: &[f32; 13]) {
     black_box(v);
@@ -46,7 +49,10 @@ fn probe(v: &[f32; 13]) {
     feature = "triangle",
     feature = "box",
     feature = "slab",
-    feature = "kdop"
+    feature = "kdop",
+    feature = "polygon",
+    feature = "polyhedron",
+    feature = "oriented_box"
 ))]
 fn probe(v: &[f32; 13]) {
     #[cfg(any(
@@ -54,7 +60,10 @@ fn probe(v: &[f32; 13]) {
         feature = "plane",
         feature = "triangle",
         feature = "box",
-        feature = "slab"
+        feature = "slab",
+        feature = "polygon",
+        feature = "polyhedron",
+        feature = "oriented_box"
     ))]
     use rayhit::Surface;
     use rayhit::{glam::Vec3, Interval, Ray};
@@ -114,6 +123,47 @@ fn probe(v: &[f32; 13]) {
             }
         }
     }
+    #[cfg(feature = "polygon")]
+    {
+        // The square |x|, |y| ≤ 1 in z = 0, its vertices borrowed (as they
+        // would be from flash).
+        let (one, zero) = (v[9], v[6]);
+        let square = [
+            Vec3::new(-one, -one, zero),
+            Vec3::new(one, -one, zero),
+            Vec3::new(one, one, zero),
+            Vec3::new(-one, one, zero),
+        ];
+        if let Ok(polygon) = rayhit::Polygon::new(&square) {
+            consume(polygon.closest_hit(&ray, Interval::POSITIVE));
+        }
+    }
+    #[cfg(feature = "polyhedron")]
+    {
+        // The cube [−1, 1]³ as six half-spaces n·p + d ≤ 0.
+        let (one, zero) = (v[9], v[6]);
+        let planes = [
+            [-one, zero, zero, -one],
+            [one, zero, zero, -one],
+            [zero, -one, zero, -one],
+            [zero, one, zero, -one],
+            [zero, zero, -one, -one],
+            [zero, zero, one, -one],
+        ];
+        if let Ok(polyhedron) = rayhit::ConvexPolyhedron::<6>::from_planes(&planes) {
+            consume(polyhedron.closest_hit(&ray, Interval::POSITIVE));
+        }
+    }
+    #[cfg(feature = "oriented_box")]
+    {
+        // The cube [−1, 1]³ through the identity rotation, from its centre,
+        // half extents and quaternion.
+        let centre = Vec3::new(v[6], v[7], v[8]);
+        let rotation = rayhit::glam::Quat::from_xyzw(v[6], v[7], v[8], v[9]);
+        if let Ok(obox) = rayhit::OrientedBox::oriented_box(centre, Vec3::splat(v[9]), rotation) {
+            consume(obox.closest_hit(&ray, Interval::POSITIVE));
+        }
+    }
 }
 
 /// Every field of the hit, as a firmware would use it, one scalar at a time
@@ -123,7 +173,10 @@ fn probe(v: &[f32; 13]) {
     feature = "plane",
     feature = "triangle",
     feature = "box",
-    feature = "slab"
+    feature = "slab",
+    feature = "polygon",
+    feature = "polyhedron",
+    feature = "oriented_box"
 ))]
 fn consume(hit: Option<rayhit::Hit>) {
     if let Some(hit) = hit {
