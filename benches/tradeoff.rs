@@ -286,6 +286,12 @@ fn main() {
         println!("{}", markdown(&boxes::rows(n)));
         return;
     }
+    // The polyhedron rows alone, printed (for tuning against parry3d).
+    #[cfg(feature = "polyhedron")]
+    if std::env::var("RAYHIT_BENCH_ONLY").as_deref() == Ok("polyhedron") {
+        println!("{}", markdown(&polyhedron::rows(n)));
+        return;
+    }
     let mut rows = Vec::new();
 
     for (k, scale) in [1.0, 1e2, 1e4, 1e6].into_iter().enumerate() {

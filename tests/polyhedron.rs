@@ -670,3 +670,180 @@ fn hulls_of_random_points_contain_them() {
         assert_eq!(p.len(), exact.len(), "{pts:?}");
     }
 }
+
+/// A closest crossing's t and face, if any.
+type FaceT<T> = Option<(T, usize)>;
+
+/// The exact crossing of `ray` per the reference (its own f32 line) and
+/// the robust query's, over (0, +∞), with the faces.
+fn own_line(p: &Poly, r: &Ray) -> (FaceT<f64>, FaceT<f32>) {
+    let planes: Vec<[f32; 4]> = (0..p.len()).filter_map(|i| p.plane(i)).collect();
+    let want = reference::closest_face_hit(
+        r.origin().to_array(),
+        r.direction().to_array(),
+        &planes,
+        0.0,
+        f64::INFINITY,
+    );
+    let got = p.closest_face_hit(r, Interval::POSITIVE);
+    (want.map(|(h, f)| (h.t, f)), got.map(|h| (h.hit.t, h.face)))
+}
+
+/// Found by the fuzzer: a ray from a hull vertex near 3.9·10⁶ whose exit
+/// face passes through that vertex at a grazing angle. The exit face's
+/// level gᵢ cancels to about 10⁻¹⁴ of its terms, beyond a compensated
+/// (double-f32) sum's γ₄²·Σ, which made the exit t = 0.586 come out as 0,
+/// outside (0, +∞): a false miss. Exact levels (an expansion) fix it; t
+/// is then the quotient of two values within an ULP each, so within 4 ULP
+/// of the reference (three roundings and the reference's own).
+#[test]
+fn regression_far_vertex_grazing_exit_is_not_a_miss() {
+    let points = [
+        [4315076.5, 4316014.0, 4503820.0],
+        [4500126.0, 4423308.0, 4424200.5],
+        [4195533.5, 4195533.5, 4195533.0],
+        [3880822.3, 3880808.0, 3880807.5],
+        [3880808.0, 3880808.0, 3880807.5],
+        [3880808.0, 3880808.0, 3895502.8],
+    ]
+    .map(Vec3::from);
+    let p = Poly::from_points(&points).unwrap();
+    let r = ray_of([3880822.3, 3880808.0, 3880807.5], [1608.5, 1608.5, 1608.5]);
+    let (want, got) = own_line(&p, &r);
+    let (t, face) = want.expect("the reference hits");
+    assert!((t - 0.5858).abs() < 1e-3, "{t}");
+    let (gt, gface) = got.expect("a false miss");
+    assert_eq!(gface, face);
+    assert!(ulp_error(gt, t) <= 4.0, "{gt} vs {t}");
+    let s = p.span(&r, Interval::POSITIVE).expect("the span");
+    assert_eq!((s.exit.hit.t, s.exit.face), (gt, gface));
+}
+
+/// Found by the fuzzer: a box near −`MAX_COORD`, the ray starting on its
+/// bottom plane z = z_min, outside in x and y, and rising from it by 10⁻²⁰
+/// per unit. The bottom face's level is exactly 0, but the second pass
+/// bounded it by γ₄²·Σ (about 0.25 at 10¹²), a band that tied it with the
+/// real entry face (y = y_min, at t ≈ 5.5·10¹¹), and the tie kept the
+/// bottom face: an entry at t = 0 outside the box. Exact levels carry no
+/// such band: the entry is the reference's face and t.
+#[test]
+fn regression_origin_on_a_far_face_plane_enters_through_the_right_face() {
+    let (lo, hi) = (
+        Vec3::new(-873175200000.0, -606887300000.0, -1099511600000.0),
+        Vec3::new(-474873100000.0, -208581330000.0, -964476200000.0),
+    );
+    let p = Poly::from_points(&cube_points(lo, hi)).unwrap();
+    let r = ray_of(
+        [-1099511600000.0, -1099511600000.0, -1099511600000.0],
+        [241967890000.0, 504939940000.0, 8.235588e-9],
+    );
+    let (want, got) = own_line(&p, &r);
+    let (t, face) = want.expect("the reference hits");
+    assert!(t > 5e11, "{t}");
+    let (gt, gface) = got.expect("a false miss");
+    assert_eq!(gface, face);
+    assert_eq!(p.normal(gface), Some(-Vec3::Y));
+    assert!(ulp_error(gt, t) <= 4.0, "{gt} vs {t}");
+    // From below the range's start too, as the fuzzer asked.
+    let range = Interval::new(-4380906500000.0, f32::INFINITY);
+    let h = p.closest_face_hit(&r, range).unwrap();
+    assert_eq!((h.hit.t, h.face), (gt, gface));
+}
+
+/// Found by the fuzzer: a ray from a hull vertex along −x, whose line
+/// misses: it leaves the nearly flat bottom face (normal within 10⁻⁵ of
+/// −z, so vᵢ ≈ 8·10⁻¹⁰) at t ≈ −167, long before entering at t ≈ −2.36.
+/// The first pass's band for that face is ±10⁴ wide, and the certain-hit
+/// test compared the entry only with the exit of the smallest computed t
+/// (another face's, at t ≈ 5·10⁻⁸): a span [−2.36, 0.006] outside a face.
+/// Every exit's band must lie above the entry's for a certain hit.
+#[test]
+fn regression_a_nearly_parallel_exit_before_the_entry_is_a_miss() {
+    let points = [
+        [-3.3841193, 10.850546, -1.2178022],
+        [10.880379, -3.2456465, -7.603333],
+        [2.896141, 0.54084814, -11.561087],
+        [0.5369274, 0.54072, -11.561087],
+        [-3.3837965, -3.3803267, -11.561143],
+    ]
+    .map(Vec3::from);
+    let p = Poly::from_points(&points).unwrap();
+    let r = ray_of([0.5369274, 0.54072, -11.561087], [-1.0, -0.0, -0.0]);
+    let planes: Vec<[f32; 4]> = (0..p.len()).filter_map(|i| p.plane(i)).collect();
+    assert!(
+        reference::interval(r.origin().to_array(), r.direction().to_array(), &planes).is_none()
+    );
+    assert_eq!(own_line(&p, &r), (None, None));
+    assert!(p.span(&r, Interval::ALL).is_none());
+    assert!(!p.any_hit(&r, Interval::ALL));
+}
+
+/// Found by the fuzzer: a polyhedron 4·10⁻⁸ across near 2·10⁻⁶, a ray from
+/// a vertex whose direction's x is 1.7·10⁻³⁵ (subnormal before
+/// normalisation). Face 0 (x = x₀, through the origin) has level exactly
+/// 0 and rate 1.7·10⁻³⁵; the second pass bounded its level by the
+/// underflow allowance 10⁻⁴⁴, which divided by the rate is a band of
+/// 6·10⁻¹⁰ around t = 0, tying it with the real first exit (t ≈ −9·10⁻¹⁴)
+/// and so hiding that the exits all come before the entry (t ≈ 3.5·10⁻¹⁰).
+/// An exact zero level now has bound zero: the line misses, as the
+/// reference says.
+#[test]
+fn regression_an_exactly_zero_level_with_a_tiny_rate_has_no_band() {
+    let points = [
+        [-1.8700929e-6, -9.887157e-7, 1.9331756e-6],
+        [-1.8700929e-6, -9.887157e-7, 1.8588121e-6],
+        [-1.8856331e-6, -1.027121e-6, 1.9331756e-6],
+        [-1.8700929e-6, -1.0269906e-6, 1.8949005e-6],
+        [-1.9082463e-6, -1.0268624e-6, 1.8949005e-6],
+    ]
+    .map(Vec3::from);
+    let p = Poly::from_points(&points).unwrap();
+    let r = ray_of(
+        [-1.8700929e-6, -9.887157e-7, 1.9331756e-6],
+        [4.2531e-41, 1.7581724e-6, 1.7579398e-6],
+    );
+    let planes: Vec<[f32; 4]> = (0..p.len()).filter_map(|i| p.plane(i)).collect();
+    assert!(
+        reference::interval(r.origin().to_array(), r.direction().to_array(), &planes).is_none()
+    );
+    assert_eq!(own_line(&p, &r), (None, None));
+    assert!(p.span(&r, Interval::ALL).is_none());
+}
+
+/// Found by the fuzzer: a sliver tetrahedron near 10¹², three points close
+/// together and the fourth 10¹² away. The three faces meeting at the far
+/// apex have nearly coplanar normals, and the bounds skipped their vertex
+/// as if they were a prism's sides (meeting nowhere near the solid): the
+/// bounds missed the apex, and step 0 would cull rays that hit it. Such an
+/// approximate vertex that no face cuts off now makes the bounds
+/// everything (a prism's sides still meet far outside a cap).
+#[test]
+fn regression_the_apex_of_a_far_sliver_is_inside_the_bounds() {
+    let points = [
+        [449509850000.0, 443879230000.0, -1000213000000.0],
+        [449509360000.0, 443872700000.0, -997683800000.0],
+        [449506100000.0, 443869000000.0, -996728050000.0],
+        [1086758450000.0, 1081129200000.0, 299793120000.0],
+    ]
+    .map(Vec3::from);
+    let p = Poly::from_points(&points).unwrap();
+    let b = p.bounds();
+    for q in points {
+        assert!(
+            q.cmpge(b.min).all() && q.cmple(b.max).all(),
+            "{q} outside {b:?}"
+        );
+    }
+    // A ray through the sliver a tenth of the way from the apex to the
+    // base (a million units wide there, the point's rounding 6·10⁴) hits,
+    // per the reference and the query (step 0 no longer culls it).
+    let base = (points[0] + points[1] + points[2]) / 3.0;
+    let target = points[3] + 0.1 * (base - points[3]);
+    let r = ray_of(
+        (target + Vec3::new(0.0, 0.0, 1e11)).to_array(),
+        [0.0, 0.0, -1.0],
+    );
+    let (want, got) = own_line(&p, &r);
+    assert!(want.is_some(), "the reference misses");
+    assert_eq!(got.map(|g| g.1), want.map(|w| w.1));
+}

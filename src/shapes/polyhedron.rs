@@ -47,22 +47,28 @@
 //!    step 4.
 //! 4. Otherwise (a ray within a few ULP of an edge or a vertex, two faces
 //!    whose bands overlap, a face near-parallel to the ray), every face
-//!    again with gᵢ and vᵢ as compensated dot products kept as unevaluated
-//!    pairs (Dot2 of Ogita, Rump and Oishi: within γ₄²·Σ of exact), and the
-//!    faces ranked by a tournament: two faces whose bands are apart by t,
+//!    again with gᵢ and vᵢ evaluated exactly (each product split by
+//!    TwoProduct, the terms summed into a nonoverlapping expansion by
+//!    Shewchuk's Grow-Expansion) and rounded to unevaluated pairs within
+//!    5u² of their own magnitude (Shewchuk's Compress, twice): however far
+//!    the origin and however much gᵢ cancels, as a vertex far from the
+//!    origin does. The faces are ranked by a tournament: two faces whose bands are apart by t,
 //!    two whose bands overlap by the sign of gᵢvⱼ − gⱼvᵢ (the numerator of
 //!    tⱼ − tᵢ), formed from the pairs with the high products exact
 //!    (TwoProduct) and decided unless it lies within its own error bound,
-//!    about 2⁻⁴⁶ relative. The same comparison decides whether the entry
-//!    comes after the exit. So the query never rejects a ray whose line
-//!    meets the closed polyhedron and never accepts one that misses, except
-//!    within that band (a tie counts as a hit) and for a face within about
-//!    10⁻¹³ of parallel to the ray, which is taken as parallel (the
-//!    origin's side of it decides).
+//!    about 2⁻⁴² of the products. The same comparison decides whether the
+//!    entry comes after the exit. So the query never rejects a ray whose
+//!    line meets the closed polyhedron and never accepts one that misses,
+//!    except within that relative band (a tie counts as a hit) and for a
+//!    face whose vᵢ is within underflow (10⁻⁴³) of zero, taken as parallel
+//!    (the origin's side of it decides).
 //! 5. The reported t: the culling tᵢ of steps 1–2 can be thousands of ULP
 //!    off when gᵢ cancels, so the chosen face's crossing is recomputed as
-//!    −gᵢ/vᵢ with both compensated: three roundings, p99 ≤ 2 ULP against
-//!    the reference (see `tests/polyhedron.rs`).
+//!    −gᵢ/vᵢ with both compensated, or, where the compensated sum's bound
+//!    is not within an ULP (gᵢ cancelling beyond 2⁻⁴⁴ of its terms), exact
+//!    and rounded: three roundings, p99 ≤ 2 ULP against the reference (see
+//!    `tests/polyhedron.rs`), and a crossing the query's range holds by
+//!    more than those is never reported outside it.
 //! 6. The hit: the entry if it lies in the query's range, else the exit (a
 //!    ray starting inside), with the face's stored unit normal and a bound
 //!    on the distance of `ray.at(t)` from that face's plane.
@@ -213,8 +219,8 @@ impl Face {
 /// A query costs one pass over the faces (about 30 f32 operations each),
 /// plus, for rays whose faces the first pass cannot tell apart (within a
 /// few ULP of an edge, or far away: most rays at D/r = 10⁶), a second pass
-/// with compensated products (about 100 operations a face); no
-/// allocation, no recursion, and a stack of `24·N` bytes for that pass.
+/// with exact sums (about 300 operations a face); no
+/// allocation, no recursion, and a stack of `32·N` bytes for that pass.
 ///
 /// ```
 /// use rayhit::{ConvexPolyhedron, Interval, Ray, Solid, Spans, Surface, glam::Vec3};
@@ -362,9 +368,14 @@ impl Clip {
         if !(self.near_lo <= self.far_hi && range.overlaps(lo, hi)) {
             return Verdict::Miss;
         }
+        // A certain hit: the entry's band below every exit's band, the
+        // other exits' too (one with a wide band, a face nearly parallel
+        // to the ray, may be the exact first exit even when its computed t
+        // is not the smallest: the fuzzer found one).
         let (near_hi, far_lo) = (self.near + self.near_e, self.far - self.far_e);
         let certain = !self.unknown
             && near_hi <= far_lo
+            && near_hi <= self.rival_far
             && self.rival < self.near - self.near_e
             && (!need_exit || self.rival_far > self.far + self.far_e);
         if certain {
@@ -399,19 +410,154 @@ fn crossing(g: f32, v: f32, eg: f32, ev: f32) -> Option<(f32, f32)> {
     Some((t, e))
 }
 
-/// Σ aᵢ·bᵢ as an unevaluated pair s + c (Ogita, Rump and Oishi's Dot2
-/// without its final addition): within γₙ²·Σ|aᵢbᵢ| of exact, about 2⁻⁴⁸
-/// relative unless the sum cancels.
-#[inline]
-fn dot2<const K: usize>(a: [f32; K], b: [f32; K]) -> (f32, f32) {
-    let (mut sum, mut tail) = (0.0f32, 0.0f32);
-    for i in 0..K {
-        let (p, e) = math::two_product(a[i], b[i]);
-        let (s, f) = math::two_sum(sum, p);
-        sum = s;
-        tail += e + f;
+/// Room for an expansion: the eight terms of four products, and one more
+/// for [`exact_pair`]'s remainder.
+const TERMS: usize = 9;
+
+/// An exact sum of f32 terms, as a nonoverlapping expansion (Shewchuk
+/// 1997): `len` non-zero components in increasing magnitude, whose exact
+/// sum is the value.
+#[derive(Clone, Copy)]
+struct Expansion {
+    terms: [f32; TERMS],
+    len: usize,
+}
+
+impl Expansion {
+    /// Adds `b` exactly (Shewchuk's Grow-Expansion with zero elimination:
+    /// one TwoSum per component). Past the capacity (never, for the sums
+    /// here) the term would be dropped.
+    #[inline]
+    fn grow(&mut self, b: f32) {
+        let mut q = b;
+        let mut kept = 0;
+        for k in 0..self.len {
+            let (s, h) = math::two_sum(q, self.terms.get(k).copied().unwrap_or(0.0));
+            q = s;
+            if h != 0.0 {
+                if let Some(slot) = self.terms.get_mut(kept) {
+                    *slot = h;
+                }
+                kept += 1;
+            }
+        }
+        if q != 0.0 {
+            if let Some(slot) = self.terms.get_mut(kept) {
+                *slot = q;
+                kept += 1;
+            }
+        }
+        self.len = kept;
     }
-    math::two_sum(sum, tail)
+
+    /// The value rounded to one f32 with an error below one ULP of the
+    /// result (Shewchuk's Compress, whose largest component has that
+    /// property; 0 for an empty expansion).
+    #[inline]
+    fn approximate(&self) -> f32 {
+        let mut g = [0.0f32; TERMS];
+        let Some(top) = self.len.checked_sub(1) else {
+            return 0.0;
+        };
+        // Downward: from the largest, keeping the non-zero errors.
+        let mut q = self.terms.get(top).copied().unwrap_or(0.0);
+        let mut bottom = top;
+        for k in (0..top).rev() {
+            let (s, e) = math::two_sum(q, self.terms.get(k).copied().unwrap_or(0.0));
+            if e != 0.0 {
+                if let Some(slot) = g.get_mut(bottom) {
+                    *slot = s;
+                }
+                bottom -= 1;
+                q = e;
+            } else {
+                q = s;
+            }
+        }
+        if let Some(slot) = g.get_mut(bottom) {
+            *slot = q;
+        }
+        // Upward: from the smallest kept, carrying the sum to the top.
+        for k in bottom + 1..=top {
+            let (s, _) = math::two_sum(g.get(k).copied().unwrap_or(0.0), q);
+            q = s;
+        }
+        q
+    }
+}
+
+/// The smallest product whose TwoProduct is certainly exact, 2⁻¹⁰⁰ (its
+/// error term then lies on a grid of at least 2⁻¹⁴⁷, above the subnormal
+/// spacing): below it, underflow may round the error term.
+const EXACT_PRODUCT: f32 = 7.888_609e-31;
+
+/// Σ aᵢ·bᵢ: each product split by TwoProduct, the 2K terms gathered in an
+/// [`Expansion`] (TwoSum is exact even in the subnormal range), and whether
+/// that expansion is exact: every product zero for a zero factor or at
+/// least [`EXACT_PRODUCT`] (otherwise it is within [`UNDERFLOW`]).
+#[inline]
+fn exact_dot<const K: usize>(a: [f32; K], b: [f32; K]) -> (Expansion, bool) {
+    let mut x = Expansion {
+        terms: [0.0; TERMS],
+        len: 0,
+    };
+    let mut exact = true;
+    for (p, q) in a.iter().zip(b.iter()) {
+        let (hi, lo) = math::two_product(*p, *q);
+        exact &= if hi == 0.0 {
+            *p == 0.0 || *q == 0.0
+        } else {
+            math::abs(hi) >= EXACT_PRODUCT
+        };
+        x.grow(hi);
+        x.grow(lo);
+    }
+    (x, exact)
+}
+
+/// The level or rate of step 4: the exact sum as a pair and its error
+/// bound, 8u² of the pair (5u² and this bound's own rounding), plus
+/// [`UNDERFLOW`] unless the sum is exact and zero or normal enough
+/// (at least [`EXACT_PRODUCT`], so that the pair's ULPs are relative).
+/// An exact zero (an origin on a face's plane) has bound zero.
+#[inline]
+fn exact_level<const K: usize>(a: [f32; K], b: [f32; K]) -> ((f32, f32), f32) {
+    let (x, exact) = exact_dot(a, b);
+    let pair = exact_pair(x);
+    let hi = math::abs(pair.0);
+    let u2 = 8.0 * math::UNIT_ROUNDOFF * math::UNIT_ROUNDOFF;
+    let resolved = exact && (hi == 0.0 || hi >= EXACT_PRODUCT);
+    (pair, u2 * hi + if resolved { 0.0 } else { UNDERFLOW })
+}
+
+/// Σ aᵢ·bᵢ within two roundings of exact (barring underflow): the
+/// compensated dot product (within u·|s| + γ_K²·Σ|aᵢbᵢ| of exact, Ogita,
+/// Rump and Oishi), or, where that sum cancels so far that the second
+/// term could exceed the first (a face through a far origin: the levels
+/// of step 5), the exact sum rounded (within one ULP).
+#[inline]
+fn accurate_dot<const K: usize>(a: [f32; K], b: [f32; K]) -> f32 {
+    let s = math::compensated_dot(a, b);
+    let mut sum = 0.0;
+    for (p, q) in a.iter().zip(b.iter()) {
+        sum += math::abs(*p * *q);
+    }
+    // γ₅² rather than γ_K²: the magnitude's own roundings (K ≤ 4).
+    if gamma(5) * gamma(5) * sum <= math::UNIT_ROUNDOFF * math::abs(s) {
+        return s;
+    }
+    exact_dot(a, b).0.approximate()
+}
+
+/// The value of an expansion as an unevaluated pair hi + lo within
+/// 5u²·|hi| of exact (plus underflow): hi within one ULP (2u·|hi|), the
+/// remainder, formed exactly, within one ULP of itself (2u of at most
+/// 2u·|hi|).
+#[inline]
+fn exact_pair(mut x: Expansion) -> (f32, f32) {
+    let hi = x.approximate();
+    x.grow(-hi);
+    (hi, x.approximate())
 }
 
 /// One face along the ray in step 4's precision: the level g and rate v as
@@ -437,10 +583,6 @@ impl Level {
     };
 }
 
-/// A face's band from the fast pass: (entering, t, e), or `None` for a
-/// face whose sign the fast pass could not tell.
-type Band = Option<(bool, f32, f32)>;
-
 /// The product of two pairs, (a + a′)(b + b′), as a pair: the high
 /// product exact (TwoProduct), the cross terms rounded, a′b′ dropped.
 #[inline]
@@ -450,7 +592,7 @@ fn pair_product(a: (f32, f32), b: (f32, f32)) -> (f32, f32) {
 }
 
 /// Step 4's exact comparison: the sign of tⱼ − tᵢ (+1, −1, or 0 when it is
-/// within the rounding of the comparison itself, about 2⁻⁴⁶ relative).
+/// within the rounding of the comparison itself, about 2⁻⁴² relative).
 ///
 /// tⱼ − tᵢ = (gᵢvⱼ − gⱼvᵢ)/(vᵢvⱼ), so its sign is that of the cross
 /// difference times those of vᵢ and vⱼ (both certain here). The cross
@@ -792,10 +934,18 @@ impl<const N: usize> ConvexPolyhedron<N> {
                         continue;
                     };
                     if !e.is_finite() {
-                        // An ill-determined vertex of two nearly parallel
-                        // faces: no finite bound from vertices can be
-                        // trusted.
-                        degenerate = true;
+                        // An ill-determined vertex (two nearly parallel
+                        // faces, or three whose normals are nearly
+                        // coplanar): no finite bound from vertices can be
+                        // trusted, unless the approximate point is far
+                        // outside another face (a prism's sides meeting
+                        // beyond its caps: by the normals' size over their
+                        // determinant, far more than this 1/8 of |p|).
+                        let slack = math::max_abs(p) * 0.125;
+                        let cut = faces.iter().any(|f| f.normal.dot(p) + f.offset > slack);
+                        if !cut {
+                            degenerate = true;
+                        }
                         continue;
                     }
                     let inside = faces.iter().all(|f| {
@@ -867,12 +1017,16 @@ impl<const N: usize> ConvexPolyhedron<N> {
             if parallel(bc) || parallel(ca) || parallel(ab) {
                 return None;
             }
-            // Three normals well apart pairwise but coplanar: planes
-            // through (nearly) parallel lines, as the sides of a prism,
-            // with no vertex near the polyhedron.
+            // Three normals well apart pairwise but (nearly) coplanar:
+            // planes through (nearly) parallel lines, as the sides of a
+            // prism, meeting far away or nowhere (exactly parallel lines,
+            // det = 0: no vertex); or the apex of a sliver, where they do
+            // meet at a vertex. `vertex_bounds` tells them apart by the
+            // approximate point (the fuzzer found such an apex dropped).
             let apart = |x: Vec3| math::sum_abs(x) > 1.0 / 1024.0;
             if apart(bc) && apart(ca) && apart(ab) {
-                return None;
+                let p = -num / det;
+                return p.is_finite().then_some((p, Vec3::INFINITY));
             }
             return Some((Vec3::NAN, Vec3::INFINITY));
         }
@@ -969,23 +1123,22 @@ impl<const N: usize> ConvexPolyhedron<N> {
     }
 
     /// Steps 1–3 on every face, in plain f32; `None` for a certain miss.
-    /// Each face's band goes into `bands` for step 4 (entering, t, e; or
-    /// `None` for a face of unknown sign).
+    /// (The bands are not kept: step 4 recomputes the few it needs, which
+    /// keeps this loop free of stores.)
     #[inline]
-    fn clip_fast(&self, ray: &Ray, bands: &mut [Band; N]) -> Option<Clip> {
+    fn clip_fast(&self, ray: &Ray) -> Option<Clip> {
         let v = ray.direction();
         let (o, ao, shift) = self.shifted_origin(ray);
         let av = v.abs();
         let mut clip = Clip::EMPTY;
         clip.shift = shift;
-        for (i, (f, band)) in self.faces().iter().zip(bands.iter_mut()).enumerate() {
+        for (i, f) in self.faces().iter().enumerate() {
             // 1. The levels and their rounding bounds.
             let (vd, g, ev, eg, sv) = Self::fast_levels(f, o, v, ao, av);
             // 2. The crossing, or the parallel face.
             if let Some((t, e)) = crossing(g, vd, eg, ev) {
                 let entering = vd < 0.0;
                 clip.add(i, t, e, entering);
-                *band = Some((entering, t, e));
                 // Already certainly empty: the rest cannot help.
                 if clip.near_lo > clip.far_hi {
                     return None;
@@ -1037,22 +1190,24 @@ impl<const N: usize> ConvexPolyhedron<N> {
         !(near <= far && range.overlaps(near, far))
     }
 
-    /// Step 4: every face with compensated products, and the entering and
-    /// exiting faces decided exactly (to within about 2⁻⁴⁶ relative), or
-    /// `None` for a miss.
+    /// Step 4: every face with its level and rate evaluated exactly and
+    /// rounded to pairs within 5u² of themselves, and the entering and
+    /// exiting faces decided exactly (to within about 2⁻⁴² relative of the
+    /// compared products), or `None` for a miss.
     #[cold]
     #[inline(never)]
-    fn clip_accurate(&self, ray: &Ray, fast: &Clip, bands: &[Band; N]) -> Option<(usize, usize)> {
+    fn clip_accurate(&self, ray: &Ray, fast: &Clip) -> Option<(usize, usize)> {
         let (o, v) = (ray.origin(), ray.direction());
-        let (ao, av) = (o.abs(), v.abs());
-        // Dot2's pair is within γₙ²·Σ of exact, n = 4 (3 for v); doubled
-        // for the rounding of this bound's own sum.
-        let g2 = gamma(4) * gamma(4) * 2.0;
+        // The fast pass's values again, bit for bit.
+        let (so, ao, _) = self.shifted_origin(ray);
+        let av = v.abs();
         let mut levels = [Level::ZERO; N];
         let (mut near, mut far): (Option<usize>, Option<usize>) = (None, None);
         for (i, f) in self.faces().iter().enumerate() {
             let [a, b, c, d] = f.coefficients;
-            if let Some(Some((entering, t, e))) = bands.get(i).copied() {
+            let (vd, g, ev, eg, _) = Self::fast_levels(f, so, v, ao, av);
+            if let Some((t, e)) = crossing(g, vd, eg, ev) {
+                let entering = vd < 0.0;
                 // A face the fast pass put certainly below the largest
                 // entry (above the smallest exit) cannot be either.
                 let out = if entering {
@@ -1064,16 +1219,14 @@ impl<const N: usize> ConvexPolyhedron<N> {
                     continue;
                 }
             }
-            let vp = dot2([a, b, c], [v.x, v.y, v.z]);
-            let gp = dot2([a, b, c, d], [o.x, o.y, o.z, 1.0]);
-            let (aa, ab, ac) = (math::abs(a), math::abs(b), math::abs(c));
-            let ev = g2 * (aa * av.x + ab * av.y + ac * av.z) + UNDERFLOW;
-            let eg = g2 * (aa * ao.x + ab * ao.y + ac * ao.z + math::abs(d)) + UNDERFLOW;
+            let (vp, ev) = exact_level([a, b, c], [v.x, v.y, v.z]);
+            let (gp, eg) = exact_level([a, b, c, d], [o.x, o.y, o.z, 1.0]);
             // The pair rounded to one f32 adds u of it.
             let (vr, gr) = (vp.0 + vp.1, gp.0 + gp.1);
             let (evr, egr) = (ev + gamma(1) * math::abs(vr), eg + gamma(1) * math::abs(gr));
             let Some((t, e)) = crossing(gr, vr, egr, evr) else {
-                // Parallel to within about 10⁻¹³: the origin's side decides.
+                // |v| within underflow of zero: parallel, and the origin's
+                // side decides.
                 if gr > egr {
                     return None;
                 }
@@ -1138,12 +1291,11 @@ impl<const N: usize> ConvexPolyhedron<N> {
         if self.misses_bounds(ray, range) {
             return None;
         }
-        let mut bands = [None; N];
-        let fast = self.clip_fast(ray, &mut bands)?;
+        let fast = self.clip_fast(ray)?;
         let (i, j) = match fast.verdict(range, need_exit) {
             Verdict::Miss => return None,
             Verdict::Hit(c) => (c.near_face, c.far_face),
-            Verdict::Unsure => self.clip_accurate(ray, &fast, &bands)?,
+            Verdict::Unsure => self.clip_accurate(ray, &fast)?,
         };
         // A bounded polyhedron always has an entering and an exiting face
         // for a line (its normals surround the origin by more than the
@@ -1151,7 +1303,7 @@ impl<const N: usize> ConvexPolyhedron<N> {
         (i < self.len && j < self.len).then_some((i, j))
     }
 
-    /// Step 5: face i's crossing with compensated products.
+    /// Step 5: face i's crossing, its level and rate within a rounding each.
     #[inline]
     fn crossing_on(&self, ray: &Ray, i: usize) -> f32 {
         let Some(f) = self.faces().get(i) else {
@@ -1159,9 +1311,8 @@ impl<const N: usize> ConvexPolyhedron<N> {
         };
         let (o, v) = (ray.origin(), ray.direction());
         let [a, b, c, d] = f.coefficients;
-        let vd = math::compensated_dot([a, b, c], [v.x, v.y, v.z]);
-        let g = math::compensated_dot([a, b, c, d], [o.x, o.y, o.z, 1.0]);
-        -g / vd
+        (-accurate_dot([a, b, c, d], [o.x, o.y, o.z, 1.0]))
+            / accurate_dot([a, b, c], [v.x, v.y, v.z])
     }
 
     /// Steps 0–5 for both ends: the entering face (decided without the
@@ -1311,8 +1462,8 @@ impl<const N: usize> Surface for ConvexPolyhedron<N> {
     /// The robust closest hit (steps 1–6): the entering face's crossing, or
     /// for a ray starting inside the exiting face's. Whether the ray's line
     /// meets the closed polyhedron is decided exactly (to within about
-    /// 2⁻⁴⁶ relative, ties hit; faces within 10⁻¹³ of parallel to the ray
-    /// aside).
+    /// 2⁻⁴² relative, ties hit; faces within underflow of parallel to the
+    /// ray aside).
     #[inline]
     fn closest_hit(&self, ray: &Ray, range: Interval) -> Option<Hit> {
         self.closest_face_hit(ray, range).map(|h| h.hit)
