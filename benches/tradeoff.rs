@@ -276,21 +276,14 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
-    // The watertightness table alone, without the report rows.
-    if std::env::var("RAYHIT_BENCH_ONLY").as_deref() == Ok("watertight") {
-        watertight::write(&output_dir());
-        return;
-    }
-    // The box rows alone, printed (for tuning the box against parry3d).
-    if std::env::var("RAYHIT_BENCH_ONLY").as_deref() == Ok("box") {
-        println!("{}", markdown(&boxes::rows(n)));
-        return;
-    }
-    // The polyhedron rows alone, printed (for tuning against parry3d).
-    #[cfg(feature = "polyhedron")]
-    if std::env::var("RAYHIT_BENCH_ONLY").as_deref() == Ok("polyhedron") {
-        println!("{}", markdown(&polyhedron::rows(n)));
-        return;
+    // One part alone, for tuning: the watertightness table, or a family's
+    // rows printed (the box and the polyhedron against parry3d).
+    match std::env::var("RAYHIT_BENCH_ONLY").as_deref() {
+        Ok("watertight") => return watertight::write(&output_dir()),
+        Ok("box") => return println!("{}", markdown(&boxes::rows(n))),
+        #[cfg(feature = "polyhedron")]
+        Ok("polyhedron") => return println!("{}", markdown(&polyhedron::rows(n))),
+        _ => {}
     }
     let mut rows = Vec::new();
 

@@ -101,6 +101,7 @@ pub mod sphere;
 pub mod stats;
 pub mod triangle;
 pub mod ulp;
+mod vec3;
 pub mod watertight;
 
 pub use hit::{RefHit, RefSpan};

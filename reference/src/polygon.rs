@@ -41,6 +41,7 @@ use crate::hit::RefHit;
 use crate::measure::{reference_t, truths_with, Case, Truth};
 use crate::ray::ExactRay;
 use crate::ulp::{f32_spacing, step_f32};
+use crate::vec3::{add, cross as cross64, dot as dot64, scale_vec, sub, to_f32};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -489,34 +490,6 @@ fn closest_on_segment(a: [f64; 3], b: [f64; 3], q: [f64; 3]) -> [f64; 3] {
 fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
     let d = sub(a, b);
     dot64(d, d)
-}
-
-fn to_f32(v: [f64; 3]) -> [f32; 3] {
-    v.map(|x| x as f32)
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn scale_vec(k: f64, v: [f64; 3]) -> [f64; 3] {
-    v.map(|x| k * x)
-}
-
-fn dot64(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross64(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]

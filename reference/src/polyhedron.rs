@@ -23,6 +23,7 @@ use crate::dd::{two_prod, Dd};
 use crate::hit::{RefHit, RefSpan};
 use crate::measure::Case;
 use crate::ray::ExactRay;
+use crate::vec3::{cross, dot, sub};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -259,22 +260,6 @@ fn unit_vector(rng: &mut Pcg64) -> [f64; 3] {
             return p.map(|x| x / l2.sqrt());
         }
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// The face planes (unit outward normal, offset) of the convex hull of

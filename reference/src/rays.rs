@@ -12,6 +12,7 @@
 //! by an f64 ULP between platforms, which changes the rounded f32 value with
 //! a probability of about 2⁻²⁹ per value.
 
+use crate::vec3::{add, cross, dot, scale_vec, to_f32};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -285,30 +286,6 @@ fn perpendicular_basis(w: [f64; 3]) -> ([f64; 3], [f64; 3]) {
 /// would.
 fn aim(origin: [f32; 3], target: [f32; 3]) -> [f32; 3] {
     [0, 1, 2].map(|i| target[i] - origin[i])
-}
-
-fn to_f32(v: [f64; 3]) -> [f32; 3] {
-    v.map(|x| x as f32)
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale_vec(k: f64, v: [f64; 3]) -> [f64; 3] {
-    v.map(|x| k * x)
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 #[cfg(test)]
