@@ -10,7 +10,8 @@ mod common;
 use common::{closest_ts, per_scale, point_f64, ray_of, show, Distribution, PerScale, SCALES};
 use rayhit::glam::Vec3;
 use rayhit::{
-    Aabb, ConvexPolyhedron, Hit, Interval, PolyhedronError, Ray, Solid, Spans, Surface, MAX_COORD,
+    Aabb, Bounds, ConvexPolyhedron, Hit, Interval, PolyhedronError, Ray, Solid, Spans, Surface,
+    MAX_COORD,
 };
 use rayhit_reference::boxes;
 use rayhit_reference::measure::{samples, truths, Truth};
@@ -846,4 +847,99 @@ fn regression_the_apex_of_a_far_sliver_is_inside_the_bounds() {
     let (want, got) = own_line(&p, &r);
     assert!(want.is_some(), "the reference misses");
     assert_eq!(got.map(|g| g.1), want.map(|w| w.1));
+}
+
+/// `from_planes_and_bounds` on a polyhedron's own planes and bounds gives
+/// that polyhedron (equal faces, length and bounds, so equal bits from
+/// every query), for polyhedra built from planes at every scale and from
+/// points (whose stored planes are the hull's, scaled by powers of two).
+#[test]
+fn rebuilt_from_planes_and_bounds_is_the_same_polyhedron() {
+    for &scale in &SCALES {
+        for c in distribution(scale).0.iter().take(2_000) {
+            let (p, _) = poly_case(c);
+            assert_eq!(
+                Poly::from_planes_and_bounds(&c.planes, p.bounds()),
+                Ok(p),
+                "{c:?}"
+            );
+        }
+    }
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(11);
+    for _ in 0..200 {
+        let pts: Vec<Vec3> = (0..rng.random_range(5..=12))
+            .map(|_| {
+                Vec3::new(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                ) * 1e3
+            })
+            .collect();
+        let p = Poly::from_points(&pts).unwrap();
+        let planes: Vec<[f32; 4]> = (0..p.len()).map(|i| p.plane(i).unwrap()).collect();
+        assert_eq!(Poly::from_planes_and_bounds(&planes, p.bounds()), Ok(p));
+    }
+}
+
+/// Its errors: the planes' own, in `from_planes`' order, then bounds that
+/// are not finite and ordered; `EVERYTHING` sends the planes through
+/// `from_planes` whole, so unbounded and empty planes are refused there.
+#[test]
+fn from_planes_and_bounds_errors() {
+    let cube = box_planes(Vec3::ZERO, Vec3::ONE);
+    let b = Poly::from_planes(&cube).unwrap().bounds();
+    let with = |planes: &[[f32; 4]], bounds| Poly::from_planes_and_bounds(planes, bounds);
+    let mut nan = cube;
+    nan[2][1] = f32::NAN;
+    assert_eq!(with(&nan, b), Err(PolyhedronError::NotFinite { index: 2 }));
+    let mut zero = cube;
+    zero[4] = [0.0, 0.0, 0.0, 1.0];
+    assert_eq!(
+        with(&zero, b),
+        Err(PolyhedronError::NormalZero { index: 4 })
+    );
+    assert_eq!(with(&cube[..3], b), Err(PolyhedronError::Unbounded));
+    assert_eq!(
+        ConvexPolyhedron::<4>::from_planes_and_bounds(&cube, b),
+        Err(PolyhedronError::TooManyPlanes { capacity: 4 })
+    );
+    for bad in [
+        Bounds {
+            min: Vec3::ONE,
+            max: Vec3::ZERO,
+        },
+        Bounds {
+            min: Vec3::new(0.0, f32::NAN, 0.0),
+            max: Vec3::ONE,
+        },
+        Bounds {
+            min: Vec3::ZERO,
+            max: Vec3::new(1.0, 1.0, f32::INFINITY),
+        },
+        Bounds {
+            min: Vec3::NEG_INFINITY,
+            max: Vec3::ONE,
+        },
+    ] {
+        assert_eq!(
+            with(&cube, bad),
+            Err(PolyhedronError::BoundsInvalid),
+            "{bad:?}"
+        );
+    }
+    // A flat box of bounds is accepted: the bounds are trusted.
+    let flat = Bounds {
+        min: Vec3::ZERO,
+        max: Vec3::new(1.0, 1.0, 0.0),
+    };
+    assert_eq!(with(&cube, flat).map(|p| p.bounds()), Ok(flat));
+    let mut open = cube;
+    open[5] = open[4];
+    assert_eq!(
+        with(&open, Bounds::EVERYTHING),
+        Err(PolyhedronError::Unbounded)
+    );
+    assert_eq!(with(&cube, Bounds::EVERYTHING), Poly::from_planes(&cube));
 }

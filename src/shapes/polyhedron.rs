@@ -158,6 +158,9 @@ pub enum PolyhedronError {
     },
     /// All points lie on one plane (or one line): they span no volume.
     Coplanar,
+    /// Bounds given to [`ConvexPolyhedron::from_planes_and_bounds`] are
+    /// neither finite and ordered (min ≤ max) nor [`Bounds::EVERYTHING`].
+    BoundsInvalid,
 }
 
 impl core::fmt::Display for PolyhedronError {
@@ -186,6 +189,9 @@ impl core::fmt::Display for PolyhedronError {
                 write!(f, "point {index} repeats an earlier one")
             }
             PolyhedronError::Coplanar => f.write_str("the points span no volume"),
+            PolyhedronError::BoundsInvalid => {
+                f.write_str("the bounds are neither finite and ordered nor everything")
+            }
         }
     }
 }
@@ -687,6 +693,70 @@ impl<const N: usize> ConvexPolyhedron<N> {
         }
         let bounds = Self::vertex_bounds(used).ok_or(PolyhedronError::Empty)?;
         Ok(ConvexPolyhedron { faces, len, bounds })
+    }
+
+    /// The polyhedron of `planes` again, given the bounds that
+    /// [`from_planes`](Self::from_planes) computed for the same planes (its
+    /// [`bounds`](Surface::bounds)): for planes stored with their bounds
+    /// (in flash, or in a C record) and rebuilt before each use, at O(N)
+    /// cost instead of O(N⁴).
+    ///
+    /// Each plane is checked and normalised as `from_planes` does, with
+    /// the same errors, and fewer than four planes are
+    /// [`Unbounded`](PolyhedronError::Unbounded). The bounds must be finite
+    /// with min ≤ max, or [`Bounds::EVERYTHING`] ([`BoundsInvalid`](PolyhedronError::BoundsInvalid)
+    /// otherwise). `EVERYTHING`, which `from_planes` gives only to slivers
+    /// whose vertices f32 cannot place, is not trusted: those planes go
+    /// through `from_planes` whole.
+    ///
+    /// Finite bounds are trusted, not checked against the planes: with the
+    /// bounds `from_planes` computed, the result equals its result and
+    /// every query gives the same bits; with others, rays that miss the
+    /// given bounds miss, and boundedness and emptiness are those of the
+    /// given bounds, not verified. Queries never panic either way.
+    ///
+    /// ```
+    /// use rayhit::{ConvexPolyhedron, Surface};
+    /// let planes = [
+    ///     [-1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, -1.0],
+    ///     [0.0, -1.0, 0.0, 0.0], [0.0, 1.0, 0.0, -1.0],
+    ///     [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 1.0, -1.0],
+    /// ];
+    /// let cube = ConvexPolyhedron::<6>::from_planes(&planes).unwrap();
+    /// // Stored: the planes and the bounds. Rebuilt: the same polyhedron.
+    /// let again = ConvexPolyhedron::<6>::from_planes_and_bounds(&planes, cube.bounds());
+    /// assert_eq!(again, Ok(cube));
+    /// ```
+    pub fn from_planes_and_bounds(
+        planes: &[[f32; 4]],
+        bounds: Bounds,
+    ) -> Result<Self, PolyhedronError> {
+        if bounds == Bounds::EVERYTHING {
+            return Self::from_planes(planes);
+        }
+        if planes.len() > N {
+            return Err(PolyhedronError::TooManyPlanes { capacity: N });
+        }
+        let mut faces = [Face::ZERO; N];
+        for (index, (slot, p)) in faces.iter_mut().zip(planes).enumerate() {
+            *slot = Self::face(*p, index)?;
+        }
+        if planes.len() < 4 {
+            return Err(PolyhedronError::Unbounded);
+        }
+        let (lo, hi) = (bounds.min.to_array(), bounds.max.to_array());
+        let valid = lo
+            .iter()
+            .zip(&hi)
+            .all(|(&a, &b)| a.is_finite() && b.is_finite() && a <= b);
+        if !valid {
+            return Err(PolyhedronError::BoundsInvalid);
+        }
+        Ok(ConvexPolyhedron {
+            faces,
+            len: planes.len(),
+            bounds,
+        })
     }
 
     /// The convex hull of `points`, as the intersection of its face planes.
