@@ -62,6 +62,55 @@
 #define RH_SHAPE_SLAB 5
 
 /**
+ * Tag of an oriented box record: `rh_shape.data.oriented_box`.
+ */
+#define RH_SHAPE_ORIENTED_BOX 6
+
+/**
+ * The family of polygons, for `rh_family_available`. Polygons are not
+ * records: `rh_polygon_intersect` takes the vertices by pointer, and an
+ * `rh_shape` with this tag is `RH_ERR_UNKNOWN_TAG`.
+ */
+#define RH_FAMILY_POLYGON 7
+
+/**
+ * The family of convex polyhedra, for `rh_family_available`. Polyhedra are
+ * not records either: `rh_polyhedron_build` fills an `rh_polyhedron`, and
+ * an `rh_shape` with this tag is `RH_ERR_UNKNOWN_TAG`. (Triangle meshes,
+ * `rh_mesh_intersect`, are the family `RH_SHAPE_TRIANGLE`.)
+ */
+#define RH_FAMILY_POLYHEDRON 8
+
+/**
+ * The most vertices of one polygon: 65 536 (rayhit's `MAX_VERTICES`). A
+ * polygon call costs O(count): its validation and its query are each one
+ * pass over the vertices.
+ */
+#define RH_MAX_POLYGON_VERTICES (1 << 16)
+
+/**
+ * The most vertices one mesh call accepts: 2^20. The vertex count bounds
+ * only the memory the call may read (12 MiB, so that the slice is well
+ * inside the address space of a 32-bit target); its time is bounded by
+ * the triangle count, at most `RH_MAX_SHAPES`.
+ */
+#define RH_MAX_MESH_VERTICES (1 << 20)
+
+/**
+ * The most planes of one polyhedron: 32. A built `rh_polyhedron` holds
+ * this many, and a query on it needs about 1.1 KiB of stack for rayhit's
+ * `ConvexPolyhedron<32>`.
+ */
+#define RH_MAX_POLYHEDRON_PLANES 32
+
+/**
+ * The most points `rh_polyhedron_from_points` takes: 64. Its hull costs
+ * O(count⁴) (each of the count³/6 triples tested against every point):
+ * about 4·10⁶ dot products at 64, once, when the polyhedron is built.
+ */
+#define RH_MAX_HULL_POINTS 64
+
+/**
  * Flag: cull back faces. A ray crossing the surface along its normal (from
  * the inside of the half-space, for a plane; from behind the winding, for a
  * triangle) does not hit it. Taken by planes and triangles; any other
@@ -74,9 +123,10 @@
  *
  * The payload is sized for the largest fixed-size closed form planned (a
  * quadric's ten coefficients), with room to spare, so that families added
- * later fit in the same 56-byte record (a triangle takes 9 words, a box
- * 6, a slab 5); families with variable-size data (polygons, CSG programs) will carry
- * a pointer and a count in it.
+ * later fit in the same 56-byte record (a triangle takes 9 words, an
+ * oriented box 10, a box 6, a slab 5). Families with variable-size data
+ * (polygons, meshes, polyhedra) are not records: a pointer would make the
+ * record 8-byte aligned on 64-bit hosts, so they have calls of their own.
  */
 #define RH_SHAPE_PAYLOAD_WORDS 12
 
@@ -87,8 +137,10 @@
  * The values are stable and grouped by what was refused: 2-15 the call's
  * own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
  * family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes,
- * 112 slabs; later families take the next blocks). Each value of a family's block is
- * one of rayhit's typed constructor errors for that family.
+ * 112 slabs, 128 oriented boxes, 144 polygons, 160 polyhedra, 176
+ * meshes; later families take the next blocks). Each value of a family's
+ * block is one of rayhit's typed constructor errors for that family (a
+ * mesh's triangles give the triangle block's).
  *
  * A call checks its inputs in a documented order (see `rh_intersect`) and
  * returns the status of the first refusal, so equal inputs give equal
@@ -279,6 +331,145 @@ enum rh_status
    * `lo > hi`: the slab would be empty (`lo == hi` is accepted).
    */
   RH_ERR_SLAB_INVERTED = 117,
+  /**
+   * A component of the oriented box's centre is NaN or infinite.
+   */
+  RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE = 128,
+  /**
+   * A half extent of the oriented box is NaN, infinite, zero or negative.
+   */
+  RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID = 129,
+  /**
+   * The oriented box's quaternion is not finite, or its length is not 1
+   * to within 2^-10.
+   */
+  RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT = 130,
+  /**
+   * A component of the oriented box's centre exceeds `MAX_COORD` in
+   * magnitude.
+   */
+  RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR = 131,
+  /**
+   * A half extent of the oriented box is beyond rayhit's `MAX_SCALE`
+   * (2^32), or so small that its inverse is (below about 2^-32).
+   */
+  RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE = 132,
+  /**
+   * The oriented box's transform is singular in f32 (its determinant
+   * underflows).
+   */
+  RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE = 133,
+  /**
+   * The oriented box is too thin for f32 to invert its transform: its
+   * sides are in a ratio beyond rayhit's `MAX_CONDITION` (2^16) or so.
+   */
+  RH_ERR_ORIENTED_BOX_ILL_CONDITIONED = 134,
+  /**
+   * The polygon has fewer than 3 vertices.
+   */
+  RH_ERR_POLYGON_TOO_FEW_VERTICES = 144,
+  /**
+   * The polygon has more than `RH_MAX_POLYGON_VERTICES` vertices.
+   */
+  RH_ERR_POLYGON_TOO_MANY_VERTICES = 145,
+  /**
+   * A component of a vertex of the polygon is NaN or infinite (the
+   * vertices are checked in order, each for this and then
+   * `RH_ERR_POLYGON_VERTEX_TOO_FAR`).
+   */
+  RH_ERR_POLYGON_VERTEX_NOT_FINITE = 146,
+  /**
+   * A component of a vertex of the polygon exceeds `MAX_COORD` in
+   * magnitude.
+   */
+  RH_ERR_POLYGON_VERTEX_TOO_FAR = 147,
+  /**
+   * A vertex of the polygon equals the next one (the last, the first): an
+   * edge of zero length.
+   */
+  RH_ERR_POLYGON_REPEATED_VERTEX = 148,
+  /**
+   * The polygon's bounding box is below rayhit's `MIN_EXTENT` (2^-40) on
+   * every axis.
+   */
+  RH_ERR_POLYGON_TOO_SMALL = 149,
+  /**
+   * The polygon has zero area or collinear vertices, or so nearly that
+   * f32 cannot tell which way it faces (its area below 2^-18 of Newell's
+   * terms).
+   */
+  RH_ERR_POLYGON_DEGENERATE = 150,
+  /**
+   * A vertex of the polygon lies off its plane by more than rayhit's
+   * planarity tolerance (2^-16 of its extent, plus rounding).
+   */
+  RH_ERR_POLYGON_NOT_PLANAR = 151,
+  /**
+   * More planes than `RH_MAX_POLYHEDRON_PLANES`; from points, a hull with
+   * more faces than that.
+   */
+  RH_ERR_POLYHEDRON_TOO_MANY_PLANES = 160,
+  /**
+   * A plane coefficient or a point coordinate of the polyhedron is NaN or
+   * infinite (planes and points are checked in order).
+   */
+  RH_ERR_POLYHEDRON_NOT_FINITE = 161,
+  /**
+   * A plane of the polyhedron has the normal (a, b, c) = 0.
+   */
+  RH_ERR_POLYHEDRON_NORMAL_ZERO = 162,
+  /**
+   * A non-zero normal component of a plane of the polyhedron is below
+   * 2^-100 of the largest.
+   */
+  RH_ERR_POLYHEDRON_NORMAL_SKEWED = 163,
+  /**
+   * A plane of the polyhedron lies farther than `MAX_COORD` from the
+   * origin, or a point has a coordinate beyond it.
+   */
+  RH_ERR_POLYHEDRON_TOO_FAR = 164,
+  /**
+   * The half-spaces bound no finite region: fewer than four, or their
+   * normals leave a direction no face faces.
+   */
+  RH_ERR_POLYHEDRON_UNBOUNDED = 165,
+  /**
+   * The half-spaces have no common point.
+   */
+  RH_ERR_POLYHEDRON_EMPTY = 166,
+  /**
+   * Fewer than four points for a hull.
+   */
+  RH_ERR_POLYHEDRON_TOO_FEW_POINTS = 167,
+  /**
+   * A point of the hull equals an earlier one.
+   */
+  RH_ERR_POLYHEDRON_REPEATED_POINT = 168,
+  /**
+   * All points of the hull lie on one plane or line: they span no
+   * volume.
+   */
+  RH_ERR_POLYHEDRON_COPLANAR = 169,
+  /**
+   * More points than `RH_MAX_HULL_POINTS` for a hull.
+   */
+  RH_ERR_POLYHEDRON_TOO_MANY_POINTS = 170,
+  /**
+   * The `rh_polyhedron` was not made by `rh_polyhedron_build` or
+   * `rh_polyhedron_from_points`, or was changed since: its seal does not
+   * match its contents, or its count is out of range.
+   */
+  RH_ERR_POLYHEDRON_NOT_BUILT = 171,
+  /**
+   * A triangle of the mesh names a vertex index not below the vertex
+   * count (the triangles are checked in order, each for this and then
+   * the `RH_ERR_TRIANGLE_*` errors of its vertices).
+   */
+  RH_ERR_MESH_INDEX_OUT_OF_RANGE = 176,
+  /**
+   * The mesh's vertex count exceeds `RH_MAX_MESH_VERTICES`.
+   */
+  RH_ERR_MESH_TOO_MANY_VERTICES = 177,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -428,6 +619,59 @@ typedef struct rh_slab {
 } rh_slab;
 
 /**
+ * A rotation as a unit quaternion `w + x i + y j + z k`.
+ */
+typedef struct rh_quat {
+  /**
+   * The i component.
+   */
+  float x;
+  /**
+   * The j component.
+   */
+  float y;
+  /**
+   * The k component.
+   */
+  float z;
+  /**
+   * The real part.
+   */
+  float w;
+} rh_quat;
+
+/**
+ * The solid box of half extents `half_extents` along its own axes, turned
+ * by `rotation` and centred at `centre`: the points
+ * `centre + R * (u * h.x, v * h.y, s * h.z)` with `|u|, |v|, |s| <= 1`.
+ * Takes no flags.
+ *
+ * rayhit intersects it as the cube [-1, 1]^3 placed by an affine instance
+ * (the ray taken into the cube's space, t and the normal brought back), so
+ * the hit is the face the ray enters by or, from inside, leaves by, and
+ * rays through edges and corners are never lost. Validated on every call,
+ * in this order: `centre` finite, each half extent finite and positive,
+ * `rotation` finite and of unit length within 2^-10 (it is normalised),
+ * the box not too large (half extents up to 2^32), `centre` within 2^40
+ * of zero, and the box not so thin that f32 cannot invert its transform
+ * (sides in a ratio beyond about 1 : 20 000).
+ */
+typedef struct rh_oriented_box {
+  /**
+   * The centre.
+   */
+  struct rh_vec3 centre;
+  /**
+   * Half the side along each of the box's own axes, before the rotation.
+   */
+  struct rh_vec3 half_extents;
+  /**
+   * The box's orientation.
+   */
+  struct rh_quat rotation;
+} rh_oriented_box;
+
+/**
  * The parameters of a shape: the member named by `rh_shape.tag`.
  *
  * Only that member is read, so only it need be initialised. `words` fixes
@@ -455,6 +699,10 @@ typedef union rh_shape_data {
    */
   struct rh_slab slab;
   /**
+   * With `RH_SHAPE_ORIENTED_BOX`.
+   */
+  struct rh_oriented_box oriented_box;
+  /**
    * The payload as raw words; no family reads it.
    */
   uint32_t words[RH_SHAPE_PAYLOAD_WORDS];
@@ -471,7 +719,8 @@ typedef union rh_shape_data {
 typedef struct rh_shape {
   /**
    * `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, `RH_SHAPE_TRIANGLE`,
-   * `RH_SHAPE_BOX`, `RH_SHAPE_SLAB`: which member of `data`.
+   * `RH_SHAPE_BOX`, `RH_SHAPE_SLAB`, `RH_SHAPE_ORIENTED_BOX`: which
+   * member of `data`.
    * Any other value is `RH_ERR_UNKNOWN_TAG`.
    */
   uint32_t tag;
@@ -535,8 +784,10 @@ typedef struct rh_hit {
    */
   float error;
   /**
-   * The index of the shape hit in the array passed in (0 for the
-   * one-shape calls). On equal t the lowest index wins.
+   * The index of the shape hit in the array passed in: the record for
+   * `rh_intersect`, the triangle for `rh_mesh_intersect`, the face (its
+   * plane's index) for `rh_polyhedron_intersect`, 0 for the other
+   * one-shape calls. On equal t the lowest index wins.
    */
   uint32_t shape;
   /**
@@ -544,6 +795,42 @@ typedef struct rh_hit {
    */
   bool entering;
 } rh_hit;
+
+/**
+ * A convex polyhedron made by `rh_polyhedron_build` or
+ * `rh_polyhedron_from_points`: up to `RH_MAX_POLYHEDRON_PLANES`
+ * half-spaces `a*x + b*y + c*z + d <= 0`, their bounds, and a seal over
+ * both (544 bytes, 4-byte aligned).
+ *
+ * Building does the expensive validation once (boundedness, emptiness and
+ * the bounds of the vertices, O(count^4)); a query checks the seal and
+ * each plane again (O(count)). Treat the record as read-only: it may be
+ * copied (even into flash) but a record not made by the build calls, or
+ * changed since, is `RH_ERR_POLYHEDRON_NOT_BUILT` (the seal is a 32-bit
+ * checksum, so a change is missed with odds of about 2^-32; the answers
+ * on such a record are then still finite and never a crash, but not
+ * rayhit's).
+ */
+typedef struct rh_polyhedron {
+  /**
+   * The number of planes, 4 to `RH_MAX_POLYHEDRON_PLANES`.
+   */
+  uint32_t count;
+  /**
+   * The checksum of `count`, `planes[0 .. count)` and `bounds`.
+   */
+  uint32_t seal;
+  /**
+   * The planes; `planes[i]` is face i, which `rh_hit.shape` names. From
+   * points, the hull's face planes (each scaled by a power of two).
+   */
+  struct rh_plane planes[RH_MAX_POLYHEDRON_PLANES];
+  /**
+   * A box around the vertices, rounded outward (infinite for a sliver
+   * whose vertices f32 cannot place).
+   */
+  struct rh_box bounds;
+} rh_polyhedron;
 
 #ifdef __cplusplus
 extern "C" {
@@ -722,6 +1009,191 @@ rh_status rh_slab_intersect(const struct rh_slab *slab,
                             struct rh_hit *out_hit);
 
 /**
+ * The closest hit of `ray` on one oriented box within (`t_min`, `t_max`):
+ * the face it enters by, or (from inside) the face it leaves by.
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+ * or the first error, checked as `rh_intersect` checks them: the pointers
+ * in parameter order, the range, the ray, then `RH_ERR_NOT_COMPILED_IN`
+ * (a library built without oriented boxes) and the
+ * `RH_ERR_ORIENTED_BOX_*` errors in the order `rh_oriented_box`
+ * documents. The same answer as `rh_intersect` on a one-element array.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `oriented_box` and `ray`
+ * for reading, `out_hit` for writing and not overlapping them.
+ */
+rh_status rh_oriented_box_intersect(const struct rh_oriented_box *oriented_box,
+                                    const struct rh_ray *ray,
+                                    float t_min,
+                                    float t_max,
+                                    struct rh_hit *out_hit);
+
+/**
+ * The closest hit of `ray` on the planar polygon `vertices[0 .. count)`
+ * within (`t_min`, `t_max`); `flags` is 0 or `RH_FLAG_ONE_SIDED` (back
+ * faces culled: only crossings against the winding's normal count).
+ *
+ * The polygon may be convex or concave; its front face is the one its
+ * vertices wind counter-clockwise around (Newell's normal), and the hit's
+ * normal is that unit normal whichever side the ray came from. The test
+ * is watertight: polygons that share an edge or a vertex (a mesh of
+ * quads) answer a ray through it exactly once between them.
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+ * or the first error, in this order: `vertices` NULL with `count` > 0,
+ * `ray` or `out_hit` NULL, then misaligned (`RH_ERR_NULL_POINTER`,
+ * `RH_ERR_MISALIGNED`, in parameter order); `count` above
+ * `RH_MAX_POLYGON_VERTICES` (`RH_ERR_POLYGON_TOO_MANY_VERTICES`); the
+ * range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built without
+ * polygons); `RH_ERR_BAD_FLAGS`; then the `RH_ERR_POLYGON_*` errors in
+ * rayhit's order (too few vertices, then each vertex in order not finite
+ * or too far, a repeated vertex, too small, degenerate, not planar).
+ *
+ * The polygon is validated on every call, in one pass over its vertices
+ * (Newell's normal and the planarity check), and the query is another:
+ * time O(count), no copy of the vertices. The result is bit-for-bit
+ * rayhit's `Polygon` on the same vertices.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `vertices` for reading
+ * `count` vectors, `ray` for reading, `out_hit` for writing and not
+ * overlapping them; none modified during the call.
+ */
+rh_status rh_polygon_intersect(const struct rh_vec3 *vertices,
+                               size_t count,
+                               uint32_t flags,
+                               const struct rh_ray *ray,
+                               float t_min,
+                               float t_max,
+                               struct rh_hit *out_hit);
+
+/**
+ * The closest hit of `ray` on the triangle mesh within (`t_min`,
+ * `t_max`): triangle i has the vertices `vertices[indices[3i]]`,
+ * `vertices[indices[3i + 1]]`, `vertices[indices[3i + 2]]`, for i below
+ * `triangle_count`; `flags` is 0 or `RH_FLAG_ONE_SIDED`.
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = the triangle's
+ * i; on equal t the lowest), `RH_MISS`, or the first error, in this
+ * order: the pointers in parameter order (`vertices` and `indices` may be
+ * NULL only when their count is 0); `vertex_count` above
+ * `RH_MAX_MESH_VERTICES` (`RH_ERR_MESH_TOO_MANY_VERTICES`);
+ * `triangle_count` above `RH_MAX_SHAPES` (`RH_ERR_TOO_MANY_SHAPES`); the
+ * range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built without
+ * triangles); `RH_ERR_BAD_FLAGS`; then each triangle in order:
+ * `RH_ERR_MESH_INDEX_OUT_OF_RANGE`, then its vertices' `RH_ERR_TRIANGLE_*`
+ * error as `rh_triangle` documents. `triangle_count` = 0 is a miss.
+ *
+ * Watertight: a ray through an edge or vertex that triangles share hits
+ * exactly one of them. The mesh is validated on every call (one pass over
+ * the triangles) and the ray prepared once for all of them: time
+ * O(triangle_count), about the cost of the same triangles as records
+ * passed to `rh_intersect`. The result is bit-for-bit rayhit's
+ * `TriangleMesh`.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `vertices` for reading
+ * `vertex_count` vectors, `indices` for reading `3 * triangle_count`
+ * `uint32_t`s, `ray` for reading, `out_hit` for writing and not
+ * overlapping them; none modified during the call.
+ */
+rh_status rh_mesh_intersect(const struct rh_vec3 *vertices,
+                            size_t vertex_count,
+                            const uint32_t *indices,
+                            size_t triangle_count,
+                            uint32_t flags,
+                            const struct rh_ray *ray,
+                            float t_min,
+                            float t_max,
+                            struct rh_hit *out_hit);
+
+/**
+ * Builds the convex polyhedron of the half-spaces
+ * `planes[i].a * x + planes[i].b * y + planes[i].c * z + planes[i].d <= 0`
+ * for i below `count`, into `*out`, for `rh_polyhedron_intersect`.
+ *
+ * Returns `RH_OK` and writes `*out`, or the first error (writing
+ * nothing): `planes` NULL with `count` > 0 or `out` NULL, then misaligned
+ * (in parameter order); `count` above `RH_MAX_POLYHEDRON_PLANES`
+ * (`RH_ERR_POLYHEDRON_TOO_MANY_PLANES`); `RH_ERR_NOT_COMPILED_IN` (a
+ * library built without polyhedra); each plane in order not finite, with
+ * a zero or skewed normal, or too far; fewer than four planes or an
+ * unbounded intersection (`RH_ERR_POLYHEDRON_UNBOUNDED`); an empty one
+ * (`RH_ERR_POLYHEDRON_EMPTY`). Redundant planes are kept.
+ *
+ * Time: O(count^4), about 4·10^5 dot products at 32 planes; once, where
+ * the scene is made. The record it writes is rayhit's
+ * `ConvexPolyhedron::from_planes` of these planes, which every query
+ * rebuilds bit for bit in O(count).
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `planes` for reading
+ * `count` planes, `out` for writing an `rh_polyhedron` and not
+ * overlapping `planes`.
+ */
+rh_status rh_polyhedron_build(const struct rh_plane *planes,
+                              size_t count,
+                              struct rh_polyhedron *out);
+
+/**
+ * Builds the convex hull of `points[0 .. count)` into `*out`, for
+ * `rh_polyhedron_intersect`: the intersection of the hull's face planes
+ * (coplanar faces merged, points inside the hull allowed).
+ *
+ * Returns `RH_OK` and writes `*out`, or the first error (writing
+ * nothing): the pointers as `rh_polyhedron_build` checks them; `count`
+ * above `RH_MAX_HULL_POINTS` (`RH_ERR_POLYHEDRON_TOO_MANY_POINTS`);
+ * `RH_ERR_NOT_COMPILED_IN`; fewer than four points; each point in order
+ * not finite, too far or repeating an earlier one; all points on a plane
+ * (`RH_ERR_POLYHEDRON_COPLANAR`); more than `RH_MAX_POLYHEDRON_PLANES`
+ * hull faces; then `rh_polyhedron_build`'s errors on those planes.
+ *
+ * Time: O(count^4), about 4·10^6 dot products at 64 points; once. The
+ * record is rayhit's `ConvexPolyhedron::from_points`.
+ *
+ * # Safety
+ *
+ * As `rh_polyhedron_build`, with `points` valid for reading `count`
+ * vectors.
+ */
+rh_status rh_polyhedron_from_points(const struct rh_vec3 *points,
+                                    size_t count,
+                                    struct rh_polyhedron *out);
+
+/**
+ * The closest hit of `ray` on a built convex polyhedron within (`t_min`,
+ * `t_max`): the face it enters by, or (from inside) the face it leaves by.
+ *
+ * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = the face, an
+ * index into `polyhedron->planes`), `RH_MISS`, or the first error: the
+ * pointers in parameter order, the range, the ray,
+ * `RH_ERR_NOT_COMPILED_IN`, then `RH_ERR_POLYHEDRON_NOT_BUILT` for a
+ * record whose count is out of range or whose seal does not match.
+ *
+ * Rays through edges and vertices are never lost, and the face is decided
+ * exactly where rounding could not tell. Time: O(count), the seal, the
+ * planes' rebuild and the query, each one pass over the faces; about
+ * 1.1 KiB of stack. The result is bit-for-bit rayhit's
+ * `ConvexPolyhedron::closest_face_hit` on the polyhedron built.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `polyhedron` and `ray` for
+ * reading, `out_hit` for writing and not overlapping them; none modified
+ * during the call.
+ */
+rh_status rh_polyhedron_intersect(const struct rh_polyhedron *polyhedron,
+                                  const struct rh_ray *ray,
+                                  float t_min,
+                                  float t_max,
+                                  struct rh_hit *out_hit);
+
+/**
  * Validates one shape record as every query does: `RH_OK` if it is valid,
  * else `RH_ERR_NULL_POINTER`, `RH_ERR_MISALIGNED`, `RH_ERR_UNKNOWN_TAG`,
  * `RH_ERR_NOT_COMPILED_IN`, `RH_ERR_BAD_FLAGS` or the family's error, in
@@ -737,7 +1209,8 @@ rh_status rh_shape_check(const struct rh_shape *shape);
 
 /**
  * Whether this build of the library holds the family of shapes `tag`
- * (`RH_SHAPE_SPHERE`, ...): false for an unknown tag, or for a family left
+ * (`RH_SHAPE_SPHERE`, ..., `RH_FAMILY_POLYGON`, `RH_FAMILY_POLYHEDRON`;
+ * meshes are `RH_SHAPE_TRIANGLE`'s): false for an unknown tag, or for a family left
  * out by the library's cargo features, whose records and calls then answer
  * `RH_ERR_NOT_COMPILED_IN`.
  */

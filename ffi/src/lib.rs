@@ -12,8 +12,16 @@
 //!   ([`rh_intersect`]), whether any shape is crossed ([`rh_any_hit`]), one
 //!   call per family on its own parameters ([`rh_sphere_intersect`],
 //!   [`rh_plane_intersect`], [`rh_triangle_intersect`],
-//!   [`rh_box_intersect`], [`rh_slab_intersect`]), and the validation of a record alone
+//!   [`rh_box_intersect`], [`rh_slab_intersect`],
+//!   [`rh_oriented_box_intersect`]), and the validation of a record alone
 //!   ([`rh_shape_check`]).
+//! - **Shapes by pointer**: a polygon's vertices
+//!   ([`rh_polygon_intersect`]) and a triangle mesh's vertices and indices
+//!   ([`rh_mesh_intersect`]), validated on every call in one pass; a convex
+//!   polyhedron built once into a sealed [`rh_polyhedron`]
+//!   ([`rh_polyhedron_build`], [`rh_polyhedron_from_points`]), whose
+//!   expensive validation a query does not repeat
+//!   ([`rh_polyhedron_intersect`]).
 //! - **Statuses** ([`status`]): every call returns an [`rh_status`]: a hit,
 //!   a miss, or the reason its input was refused. Shapes and rays go through
 //!   rayhit's constructors on every call, and each of their typed errors has
@@ -21,7 +29,7 @@
 //!
 //! The library has no global state, allocates nothing and never panics on
 //! any input; a call's time is bounded by [`RH_MAX_SHAPES`] constant-time
-//! shape queries. The panic handler (feature `panic-handler`) traps, so that
+//! shape queries, or for the calls by pointer by their documented counts. The panic handler (feature `panic-handler`) traps, so that
 //! no unwinding can cross into C even if a panic were reached.
 //!
 //! ## Features
@@ -33,6 +41,9 @@
 //! | `triangle` | yes | triangles (`rayhit/triangle`) |
 //! | `box` | yes | axis-aligned boxes (`rayhit/box`) |
 //! | `slab` | yes | slabs between two parallel planes (`rayhit/slab`) |
+//! | `oriented_box` | yes | oriented boxes (`rayhit/instance`, `rayhit/box`) |
+//! | `polygon` | yes | planar polygons (`rayhit/polygon`) |
+//! | `polyhedron` | yes | convex polyhedra (`rayhit/polyhedron`) |
 //! | `panic-handler` | yes | the library's own trapping `#[panic_handler]`, for the static library |
 //! | `std` | no | links std, for host programs that use the rlib; implies std's panic handler |
 //!
@@ -54,13 +65,18 @@ pub mod record;
 pub mod status;
 
 pub use query::{
-    rh_any_hit, rh_box_intersect, rh_family_available, rh_intersect, rh_plane_intersect,
-    rh_shape_check, rh_slab_intersect, rh_sphere_intersect, rh_status_name, rh_triangle_intersect,
+    rh_any_hit, rh_box_intersect, rh_family_available, rh_intersect, rh_mesh_intersect,
+    rh_oriented_box_intersect, rh_plane_intersect, rh_polygon_intersect, rh_polyhedron_build,
+    rh_polyhedron_from_points, rh_polyhedron_intersect, rh_shape_check, rh_slab_intersect,
+    rh_sphere_intersect, rh_status_name, rh_triangle_intersect,
 };
 pub use record::{
-    rh_box, rh_hit, rh_plane, rh_ray, rh_shape, rh_shape_data, rh_slab, rh_sphere, rh_triangle,
-    rh_vec3, RH_FLAG_ONE_SIDED, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS,
-    RH_SHAPE_PLANE, RH_SHAPE_SLAB, RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
+    rh_box, rh_hit, rh_oriented_box, rh_plane, rh_polyhedron, rh_quat, rh_ray, rh_shape,
+    rh_shape_data, rh_slab, rh_sphere, rh_triangle, rh_vec3, RH_FAMILY_POLYGON,
+    RH_FAMILY_POLYHEDRON, RH_FLAG_ONE_SIDED, RH_MAX_HULL_POINTS, RH_MAX_MESH_VERTICES,
+    RH_MAX_POLYGON_VERTICES, RH_MAX_POLYHEDRON_PLANES, RH_MAX_SHAPES, RH_SHAPE_BOX,
+    RH_SHAPE_ORIENTED_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SLAB, RH_SHAPE_SPHERE,
+    RH_SHAPE_TRIANGLE,
 };
 pub use status::rh_status;
 

@@ -9,12 +9,20 @@
 
 use core::ffi::c_char;
 
+#[cfg(any(feature = "polygon", feature = "triangle"))]
+use crate::record::{check_flags, RH_FLAG_ONE_SIDED};
 use crate::record::{
-    rh_box, rh_hit, rh_plane, rh_ray, rh_shape, rh_slab, rh_sphere, rh_triangle, validate_range,
-    Shape, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PLANE, RH_SHAPE_SLAB, RH_SHAPE_SPHERE,
-    RH_SHAPE_TRIANGLE,
+    rh_box, rh_hit, rh_oriented_box, rh_plane, rh_polyhedron, rh_ray, rh_shape, rh_slab, rh_sphere,
+    rh_triangle, rh_vec3, validate_range, Shape, RH_FAMILY_POLYGON, RH_FAMILY_POLYHEDRON,
+    RH_MAX_HULL_POINTS, RH_MAX_MESH_VERTICES, RH_MAX_POLYGON_VERTICES, RH_MAX_POLYHEDRON_PLANES,
+    RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_ORIENTED_BOX, RH_SHAPE_PLANE, RH_SHAPE_SLAB,
+    RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
 };
 use crate::status::rh_status::{self, *};
+#[cfg(any(feature = "polygon", feature = "triangle", feature = "polyhedron"))]
+use rayhit::glam::Vec3;
+#[cfg(any(feature = "polygon", feature = "polyhedron"))]
+use rayhit::Surface;
 use rayhit::{Interval, Ray};
 
 /// The input records read by value: plain data, every field an `f32`.
@@ -25,6 +33,7 @@ impl Input for rh_plane {}
 impl Input for rh_triangle {}
 impl Input for rh_box {}
 impl Input for rh_slab {}
+impl Input for rh_oriented_box {}
 
 /// `RH_ERR_NULL_POINTER` or `RH_ERR_MISALIGNED` for a pointer the call
 /// dereferences.
@@ -38,12 +47,12 @@ fn check_pointer<T>(p: *const T) -> Result<(), rh_status> {
     }
 }
 
-/// [`check_pointer`] for the shape array, which may be NULL when empty.
-fn check_shapes(shapes: *const rh_shape, count: usize) -> Result<(), rh_status> {
-    if shapes.is_null() && count == 0 {
+/// [`check_pointer`] for an array, which may be NULL when empty.
+fn check_array<T>(array: *const T, count: usize) -> Result<(), rh_status> {
+    if array.is_null() && count == 0 {
         Ok(())
     } else {
-        check_pointer(shapes)
+        check_pointer(array)
     }
 }
 
@@ -68,23 +77,42 @@ unsafe fn read<T: Input>(p: *const T) -> T {
     unsafe { p.read() }
 }
 
+/// A C array as a slice of `U`, a type of the same layout as `T` (the
+/// array's own type, or the rayhit type it is read as: `rh_vec3` as glam's
+/// `Vec3`, `rh_plane` as `[f32; 4]`, `uint32_t` triples as `[u32; 3]`).
+///
+/// # Safety
+///
+/// `array` has passed [`check_array`]; it points to `count` values of `T`
+/// (`count * size_of::<T>()` a multiple of `size_of::<U>()`, the values
+/// `count * size_of::<T>() / size_of::<U>()` values of `U`), readable, at
+/// most 12 MiB and unmodified while the slice lives; `U` has `T`'s
+/// alignment (4) and every initialised bit pattern of its size is a valid
+/// `U`.
+unsafe fn slice_of<'a, T, U>(array: *const T, count: usize) -> &'a [U] {
+    let len = count * size_of::<T>() / size_of::<U>();
+    if len == 0 {
+        return &[];
+    }
+    // SAFETY: non-null and aligned for `U` (checked, and `U`'s alignment is
+    // `T`'s); `len` values readable and unmodified during the call (the
+    // caller's contract); at most 12 MiB (the callers' count bounds), far
+    // below `isize::MAX` on every target; every bit pattern valid.
+    unsafe { core::slice::from_raw_parts(array.cast::<U>(), len) }
+}
+
 /// The shape array as a slice.
 ///
 /// # Safety
 ///
-/// `shapes` has passed [`check_shapes`], `count` [`check_count`], and
+/// `shapes` has passed [`check_array`], `count` [`check_count`], and
 /// `shapes` points to `count` records that nothing modifies while the slice
 /// lives.
 unsafe fn shape_slice<'a>(shapes: *const rh_shape, count: usize) -> &'a [rh_shape] {
-    if count == 0 {
-        return &[];
-    }
-    // SAFETY: non-null and aligned (checked); `count` records readable and
-    // unmodified during the call (the caller's contract); `count` <= 1024,
-    // so the slice spans at most 56 KiB, far below `isize::MAX`. The
-    // records' tag and flags are `u32`s and their payload a union, so any
-    // initialised tag and flags make a valid `rh_shape`.
-    unsafe { core::slice::from_raw_parts(shapes, count) }
+    // SAFETY: forwarded; `count` <= 1024, so the slice spans at most
+    // 56 KiB. The records' tag and flags are `u32`s and their payload a
+    // union, so any initialised tag and flags make a valid `rh_shape`.
+    unsafe { slice_of(shapes, count) }
 }
 
 /// The range and the ray, validated in that order.
@@ -243,7 +271,7 @@ pub unsafe extern "C" fn rh_intersect(
     out_hit: *mut rh_hit,
 ) -> rh_status {
     let outcome = (|| {
-        check_shapes(shapes, count)?;
+        check_array(shapes, count)?;
         check_pointer(ray)?;
         check_pointer(out_hit)?;
         check_count(count)?;
@@ -281,7 +309,7 @@ pub unsafe extern "C" fn rh_any_hit(
     t_max: f32,
 ) -> rh_status {
     let outcome = (|| {
-        check_shapes(shapes, count)?;
+        check_array(shapes, count)?;
         check_pointer(ray)?;
         check_count(count)?;
         // SAFETY: each pointer checked above, and valid by this function's
@@ -429,6 +457,461 @@ pub unsafe extern "C" fn rh_slab_intersect(
     unsafe { intersect_one(slab, ray, t_min, t_max, out_hit, |s| s.validate(0)) }
 }
 
+/// The closest hit of `ray` on one oriented box within (`t_min`, `t_max`):
+/// the face it enters by, or (from inside) the face it leaves by.
+///
+/// Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+/// or the first error, checked as `rh_intersect` checks them: the pointers
+/// in parameter order, the range, the ray, then `RH_ERR_NOT_COMPILED_IN`
+/// (a library built without oriented boxes) and the
+/// `RH_ERR_ORIENTED_BOX_*` errors in the order `rh_oriented_box`
+/// documents. The same answer as `rh_intersect` on a one-element array.
+///
+/// # Safety
+///
+/// Pointers that pass the checks must be valid: `oriented_box` and `ray`
+/// for reading, `out_hit` for writing and not overlapping them.
+#[no_mangle]
+pub unsafe extern "C" fn rh_oriented_box_intersect(
+    oriented_box: *const rh_oriented_box,
+    ray: *const rh_ray,
+    t_min: f32,
+    t_max: f32,
+    out_hit: *mut rh_hit,
+) -> rh_status {
+    // SAFETY: forwarded from this function's contract.
+    unsafe { intersect_one(oriented_box, ray, t_min, t_max, out_hit, |b| b.validate(0)) }
+}
+
+/// `too_many` past `max`.
+fn check_at_most(count: usize, max: usize, too_many: rh_status) -> Result<(), rh_status> {
+    if count > max {
+        Err(too_many)
+    } else {
+        Ok(())
+    }
+}
+
+/// The closest hit of `ray` on the planar polygon `vertices[0 .. count)`
+/// within (`t_min`, `t_max`); `flags` is 0 or `RH_FLAG_ONE_SIDED` (back
+/// faces culled: only crossings against the winding's normal count).
+///
+/// The polygon may be convex or concave; its front face is the one its
+/// vertices wind counter-clockwise around (Newell's normal), and the hit's
+/// normal is that unit normal whichever side the ray came from. The test
+/// is watertight: polygons that share an edge or a vertex (a mesh of
+/// quads) answer a ray through it exactly once between them.
+///
+/// Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
+/// or the first error, in this order: `vertices` NULL with `count` > 0,
+/// `ray` or `out_hit` NULL, then misaligned (`RH_ERR_NULL_POINTER`,
+/// `RH_ERR_MISALIGNED`, in parameter order); `count` above
+/// `RH_MAX_POLYGON_VERTICES` (`RH_ERR_POLYGON_TOO_MANY_VERTICES`); the
+/// range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built without
+/// polygons); `RH_ERR_BAD_FLAGS`; then the `RH_ERR_POLYGON_*` errors in
+/// rayhit's order (too few vertices, then each vertex in order not finite
+/// or too far, a repeated vertex, too small, degenerate, not planar).
+///
+/// The polygon is validated on every call, in one pass over its vertices
+/// (Newell's normal and the planarity check), and the query is another:
+/// time O(count), no copy of the vertices. The result is bit-for-bit
+/// rayhit's `Polygon` on the same vertices.
+///
+/// # Safety
+///
+/// Pointers that pass the checks must be valid: `vertices` for reading
+/// `count` vectors, `ray` for reading, `out_hit` for writing and not
+/// overlapping them; none modified during the call.
+#[no_mangle]
+pub unsafe extern "C" fn rh_polygon_intersect(
+    vertices: *const rh_vec3,
+    count: usize,
+    flags: u32,
+    ray: *const rh_ray,
+    t_min: f32,
+    t_max: f32,
+    out_hit: *mut rh_hit,
+) -> rh_status {
+    let outcome = (|| {
+        check_array(vertices, count)?;
+        check_pointer(ray)?;
+        check_pointer(out_hit)?;
+        check_at_most(
+            count,
+            RH_MAX_POLYGON_VERTICES,
+            RH_ERR_POLYGON_TOO_MANY_VERTICES,
+        )?;
+        // SAFETY: each pointer checked above, and valid by this function's
+        // contract.
+        let (range, ray) = unsafe { range_and_ray(ray, t_min, t_max)? };
+        #[cfg(feature = "polygon")]
+        {
+            check_flags(flags, RH_FLAG_ONE_SIDED)?;
+            // SAFETY: checked above; `count` vectors readable (the
+            // contract), at most 768 KiB; `Vec3` is `rh_vec3`'s layout
+            // (asserted in record.rs), three f32s.
+            let vertices: &[Vec3] = unsafe { slice_of(vertices, count) };
+            let polygon = rayhit::Polygon::new(vertices)?;
+            let polygon = if flags & RH_FLAG_ONE_SIDED != 0 {
+                polygon.one_sided()
+            } else {
+                polygon
+            };
+            Ok(polygon
+                .closest_hit(&ray, range)
+                .map(|hit| rh_hit::new(hit, &ray, 0)))
+        }
+        #[cfg(not(feature = "polygon"))]
+        {
+            let _ = (flags, range, ray);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    })();
+    // SAFETY: `out_hit` is written only after passing `check_pointer`, and
+    // is valid by this function's contract.
+    unsafe { respond(outcome, out_hit) }
+}
+
+/// The closest hit of `ray` on the triangle mesh within (`t_min`,
+/// `t_max`): triangle i has the vertices `vertices[indices[3i]]`,
+/// `vertices[indices[3i + 1]]`, `vertices[indices[3i + 2]]`, for i below
+/// `triangle_count`; `flags` is 0 or `RH_FLAG_ONE_SIDED`.
+///
+/// Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = the triangle's
+/// i; on equal t the lowest), `RH_MISS`, or the first error, in this
+/// order: the pointers in parameter order (`vertices` and `indices` may be
+/// NULL only when their count is 0); `vertex_count` above
+/// `RH_MAX_MESH_VERTICES` (`RH_ERR_MESH_TOO_MANY_VERTICES`);
+/// `triangle_count` above `RH_MAX_SHAPES` (`RH_ERR_TOO_MANY_SHAPES`); the
+/// range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built without
+/// triangles); `RH_ERR_BAD_FLAGS`; then each triangle in order:
+/// `RH_ERR_MESH_INDEX_OUT_OF_RANGE`, then its vertices' `RH_ERR_TRIANGLE_*`
+/// error as `rh_triangle` documents. `triangle_count` = 0 is a miss.
+///
+/// Watertight: a ray through an edge or vertex that triangles share hits
+/// exactly one of them. The mesh is validated on every call (one pass over
+/// the triangles) and the ray prepared once for all of them: time
+/// O(triangle_count), about the cost of the same triangles as records
+/// passed to `rh_intersect`. The result is bit-for-bit rayhit's
+/// `TriangleMesh`.
+///
+/// # Safety
+///
+/// Pointers that pass the checks must be valid: `vertices` for reading
+/// `vertex_count` vectors, `indices` for reading `3 * triangle_count`
+/// `uint32_t`s, `ray` for reading, `out_hit` for writing and not
+/// overlapping them; none modified during the call.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn rh_mesh_intersect(
+    vertices: *const rh_vec3,
+    vertex_count: usize,
+    indices: *const u32,
+    triangle_count: usize,
+    flags: u32,
+    ray: *const rh_ray,
+    t_min: f32,
+    t_max: f32,
+    out_hit: *mut rh_hit,
+) -> rh_status {
+    let outcome = (|| {
+        check_array(vertices, vertex_count)?;
+        check_array(indices, triangle_count)?;
+        check_pointer(ray)?;
+        check_pointer(out_hit)?;
+        check_at_most(
+            vertex_count,
+            RH_MAX_MESH_VERTICES,
+            RH_ERR_MESH_TOO_MANY_VERTICES,
+        )?;
+        check_count(triangle_count)?;
+        // SAFETY: each pointer checked above, and valid by this function's
+        // contract.
+        let (range, ray) = unsafe { range_and_ray(ray, t_min, t_max)? };
+        #[cfg(feature = "triangle")]
+        {
+            check_flags(flags, RH_FLAG_ONE_SIDED)?;
+            // SAFETY: checked above; readable (the contract); at most
+            // 12 MiB of vertices and 12 KiB of indices; `Vec3` is
+            // `rh_vec3`'s layout and `[u32; 3]` three `uint32_t`s.
+            let (vertices, indices): (&[Vec3], &[[u32; 3]]) = unsafe {
+                (
+                    slice_of(vertices, vertex_count),
+                    slice_of(indices, 3 * triangle_count),
+                )
+            };
+            let mesh = rayhit::TriangleMesh::new(vertices, indices)?;
+            let mesh = if flags & RH_FLAG_ONE_SIDED != 0 {
+                mesh.one_sided()
+            } else {
+                mesh
+            };
+            Ok(mesh.closest_hit(&ray, range).map(|hit| {
+                // At most `RH_MAX_SHAPES` triangles, so the index fits.
+                let triangle = u32::try_from(hit.triangle).unwrap_or(u32::MAX);
+                rh_hit::new(hit.hit.hit, &ray, triangle)
+            }))
+        }
+        #[cfg(not(feature = "triangle"))]
+        {
+            let _ = (vertices, indices, flags, range, ray);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    })();
+    // SAFETY: `out_hit` is written only after passing `check_pointer`, and
+    // is valid by this function's contract.
+    unsafe { respond(outcome, out_hit) }
+}
+
+/// The seal of a polyhedron record: FNV-1a over a version word, the count,
+/// the used planes' bits and the bounds' bits. It guards against records
+/// that were not built, or were changed since (zero-filled, overwritten,
+/// half-copied), not against forgery: what it protects is that a query's
+/// rebuild may trust the stored bounds.
+fn seal(record: &rh_polyhedron) -> u32 {
+    const VERSION: u32 = 0x7268_5031; // "rhP1"
+    let planes = record
+        .planes
+        .iter()
+        .take(record.count as usize)
+        .flat_map(|p| [p.a, p.b, p.c, p.d]);
+    let b = record.bounds;
+    let bounds = [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z];
+    [VERSION, record.count]
+        .into_iter()
+        .chain(planes.chain(bounds).map(f32::to_bits))
+        .flat_map(u32::to_le_bytes)
+        .fold(0x811c_9dc5, |h, byte| {
+            (h ^ u32::from(byte)).wrapping_mul(0x0100_0193)
+        })
+}
+
+/// The record of a built polyhedron, sealed.
+#[cfg(feature = "polyhedron")]
+fn polyhedron_record(p: &Polyhedron) -> rh_polyhedron {
+    let mut record = rh_polyhedron {
+        count: 0,
+        seal: 0,
+        planes: [rh_plane::default(); RH_MAX_POLYHEDRON_PLANES],
+        bounds: rh_box::default(),
+    };
+    for (i, slot) in record.planes.iter_mut().enumerate().take(p.len()) {
+        let [a, b, c, d] = p.plane(i).unwrap_or_default();
+        *slot = rh_plane { a, b, c, d };
+    }
+    // At most `RH_MAX_POLYHEDRON_PLANES` faces, so the count fits.
+    record.count = p.len() as u32;
+    let bounds = p.bounds();
+    record.bounds = rh_box {
+        min: bounds.min.into(),
+        max: bounds.max.into(),
+    };
+    record.seal = seal(&record);
+    record
+}
+
+/// rayhit's polyhedron of the C API's capacity.
+#[cfg(feature = "polyhedron")]
+type Polyhedron = rayhit::ConvexPolyhedron<RH_MAX_POLYHEDRON_PLANES>;
+
+/// The body of both build calls: the pointers in parameter order, the
+/// count, then the library's family and `build`'s errors; only `RH_OK`
+/// writes `*out`.
+///
+/// # Safety
+///
+/// Pointers that pass [`check_array`] and [`check_pointer`] are valid:
+/// `input` for reading `count` values, `out` for writing an
+/// `rh_polyhedron` and not overlapping `input`.
+unsafe fn build_polyhedron<T>(
+    input: *const T,
+    count: usize,
+    max: usize,
+    too_many: rh_status,
+    out: *mut rh_polyhedron,
+    build: impl FnOnce(*const T, usize) -> Result<rh_polyhedron, rh_status>,
+) -> rh_status {
+    let outcome = (|| {
+        check_array(input, count)?;
+        check_pointer(out)?;
+        check_at_most(count, max, too_many)?;
+        build(input, count)
+    })();
+    match outcome {
+        Ok(record) => {
+            // SAFETY: non-null, aligned and valid for writes (checked, and
+            // the caller's contract); no reference to that memory is live.
+            unsafe { out.write(record) };
+            RH_OK
+        }
+        Err(status) => status,
+    }
+}
+
+/// Builds the convex polyhedron of the half-spaces
+/// `planes[i].a * x + planes[i].b * y + planes[i].c * z + planes[i].d <= 0`
+/// for i below `count`, into `*out`, for `rh_polyhedron_intersect`.
+///
+/// Returns `RH_OK` and writes `*out`, or the first error (writing
+/// nothing): `planes` NULL with `count` > 0 or `out` NULL, then misaligned
+/// (in parameter order); `count` above `RH_MAX_POLYHEDRON_PLANES`
+/// (`RH_ERR_POLYHEDRON_TOO_MANY_PLANES`); `RH_ERR_NOT_COMPILED_IN` (a
+/// library built without polyhedra); each plane in order not finite, with
+/// a zero or skewed normal, or too far; fewer than four planes or an
+/// unbounded intersection (`RH_ERR_POLYHEDRON_UNBOUNDED`); an empty one
+/// (`RH_ERR_POLYHEDRON_EMPTY`). Redundant planes are kept.
+///
+/// Time: O(count^4), about 4·10^5 dot products at 32 planes; once, where
+/// the scene is made. The record it writes is rayhit's
+/// `ConvexPolyhedron::from_planes` of these planes, which every query
+/// rebuilds bit for bit in O(count).
+///
+/// # Safety
+///
+/// Pointers that pass the checks must be valid: `planes` for reading
+/// `count` planes, `out` for writing an `rh_polyhedron` and not
+/// overlapping `planes`.
+#[no_mangle]
+pub unsafe extern "C" fn rh_polyhedron_build(
+    planes: *const rh_plane,
+    count: usize,
+    out: *mut rh_polyhedron,
+) -> rh_status {
+    let build = |p: *const rh_plane, n: usize| {
+        #[cfg(feature = "polyhedron")]
+        {
+            // SAFETY: checked by `build_polyhedron`, readable by the
+            // contract; `[f32; 4]` is `rh_plane`'s layout (asserted in
+            // record.rs); at most 512 bytes.
+            let planes: &[[f32; 4]] = unsafe { slice_of(p, n) };
+            Ok(polyhedron_record(&Polyhedron::from_planes(planes)?))
+        }
+        #[cfg(not(feature = "polyhedron"))]
+        {
+            let _ = (p, n);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    };
+    let (max, too_many) = (RH_MAX_POLYHEDRON_PLANES, RH_ERR_POLYHEDRON_TOO_MANY_PLANES);
+    // SAFETY: forwarded from this function's contract.
+    unsafe { build_polyhedron(planes, count, max, too_many, out, build) }
+}
+
+/// Builds the convex hull of `points[0 .. count)` into `*out`, for
+/// `rh_polyhedron_intersect`: the intersection of the hull's face planes
+/// (coplanar faces merged, points inside the hull allowed).
+///
+/// Returns `RH_OK` and writes `*out`, or the first error (writing
+/// nothing): the pointers as `rh_polyhedron_build` checks them; `count`
+/// above `RH_MAX_HULL_POINTS` (`RH_ERR_POLYHEDRON_TOO_MANY_POINTS`);
+/// `RH_ERR_NOT_COMPILED_IN`; fewer than four points; each point in order
+/// not finite, too far or repeating an earlier one; all points on a plane
+/// (`RH_ERR_POLYHEDRON_COPLANAR`); more than `RH_MAX_POLYHEDRON_PLANES`
+/// hull faces; then `rh_polyhedron_build`'s errors on those planes.
+///
+/// Time: O(count^4), about 4·10^6 dot products at 64 points; once. The
+/// record is rayhit's `ConvexPolyhedron::from_points`.
+///
+/// # Safety
+///
+/// As `rh_polyhedron_build`, with `points` valid for reading `count`
+/// vectors.
+#[no_mangle]
+pub unsafe extern "C" fn rh_polyhedron_from_points(
+    points: *const rh_vec3,
+    count: usize,
+    out: *mut rh_polyhedron,
+) -> rh_status {
+    let build = |p: *const rh_vec3, n: usize| {
+        #[cfg(feature = "polyhedron")]
+        {
+            // SAFETY: checked by `build_polyhedron`, readable by the
+            // contract; `Vec3` is `rh_vec3`'s layout; at most 768 bytes.
+            let points: &[Vec3] = unsafe { slice_of(p, n) };
+            Ok(polyhedron_record(&Polyhedron::from_points(points)?))
+        }
+        #[cfg(not(feature = "polyhedron"))]
+        {
+            let _ = (p, n);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    };
+    let (max, too_many) = (RH_MAX_HULL_POINTS, RH_ERR_POLYHEDRON_TOO_MANY_POINTS);
+    // SAFETY: forwarded from this function's contract.
+    unsafe { build_polyhedron(points, count, max, too_many, out, build) }
+}
+
+/// The closest hit of `ray` on a built convex polyhedron within (`t_min`,
+/// `t_max`): the face it enters by, or (from inside) the face it leaves by.
+///
+/// Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = the face, an
+/// index into `polyhedron->planes`), `RH_MISS`, or the first error: the
+/// pointers in parameter order, the range, the ray,
+/// `RH_ERR_NOT_COMPILED_IN`, then `RH_ERR_POLYHEDRON_NOT_BUILT` for a
+/// record whose count is out of range or whose seal does not match.
+///
+/// Rays through edges and vertices are never lost, and the face is decided
+/// exactly where rounding could not tell. Time: O(count), the seal, the
+/// planes' rebuild and the query, each one pass over the faces; about
+/// 1.1 KiB of stack. The result is bit-for-bit rayhit's
+/// `ConvexPolyhedron::closest_face_hit` on the polyhedron built.
+///
+/// # Safety
+///
+/// Pointers that pass the checks must be valid: `polyhedron` and `ray` for
+/// reading, `out_hit` for writing and not overlapping them; none modified
+/// during the call.
+#[no_mangle]
+pub unsafe extern "C" fn rh_polyhedron_intersect(
+    polyhedron: *const rh_polyhedron,
+    ray: *const rh_ray,
+    t_min: f32,
+    t_max: f32,
+    out_hit: *mut rh_hit,
+) -> rh_status {
+    let outcome = (|| {
+        check_pointer(polyhedron)?;
+        check_pointer(ray)?;
+        check_pointer(out_hit)?;
+        // SAFETY: each pointer checked above, and valid by this function's
+        // contract; `rh_polyhedron` holds only `u32`s and `f32`s, so any
+        // initialised bits are a valid record.
+        let (range, ray, record) = unsafe {
+            let (range, ray) = range_and_ray(ray, t_min, t_max)?;
+            (range, ray, &*polyhedron)
+        };
+        #[cfg(feature = "polyhedron")]
+        {
+            let count = record.count as usize;
+            if !(4..=RH_MAX_POLYHEDRON_PLANES).contains(&count) || seal(record) != record.seal {
+                return Err(RH_ERR_POLYHEDRON_NOT_BUILT);
+            }
+            let mut planes = [[0.0f32; 4]; RH_MAX_POLYHEDRON_PLANES];
+            for (slot, p) in planes.iter_mut().zip(&record.planes) {
+                *slot = [p.a, p.b, p.c, p.d];
+            }
+            let bounds = rayhit::Bounds {
+                min: record.bounds.min.into(),
+                max: record.bounds.max.into(),
+            };
+            let planes = planes.get(..count).unwrap_or(&[]);
+            let p = Polyhedron::from_planes_and_bounds(planes, bounds)?;
+            Ok(p.closest_face_hit(&ray, range).map(|h| {
+                // At most `RH_MAX_POLYHEDRON_PLANES` faces.
+                rh_hit::new(h.hit, &ray, h.face as u32)
+            }))
+        }
+        #[cfg(not(feature = "polyhedron"))]
+        {
+            let _ = (range, ray, record, seal);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    })();
+    // SAFETY: `out_hit` is written only after passing `check_pointer`, and
+    // is valid by this function's contract.
+    unsafe { respond(outcome, out_hit) }
+}
+
 /// Validates one shape record as every query does: `RH_OK` if it is valid,
 /// else `RH_ERR_NULL_POINTER`, `RH_ERR_MISALIGNED`, `RH_ERR_UNKNOWN_TAG`,
 /// `RH_ERR_NOT_COMPILED_IN`, `RH_ERR_BAD_FLAGS` or the family's error, in
@@ -453,7 +936,8 @@ pub unsafe extern "C" fn rh_shape_check(shape: *const rh_shape) -> rh_status {
 }
 
 /// Whether this build of the library holds the family of shapes `tag`
-/// (`RH_SHAPE_SPHERE`, ...): false for an unknown tag, or for a family left
+/// (`RH_SHAPE_SPHERE`, ..., `RH_FAMILY_POLYGON`, `RH_FAMILY_POLYHEDRON`;
+/// meshes are `RH_SHAPE_TRIANGLE`'s): false for an unknown tag, or for a family left
 /// out by the library's cargo features, whose records and calls then answer
 /// `RH_ERR_NOT_COMPILED_IN`.
 #[no_mangle]
@@ -463,6 +947,9 @@ pub extern "C" fn rh_family_available(tag: u32) -> bool {
         || (tag == RH_SHAPE_TRIANGLE && cfg!(feature = "triangle"))
         || (tag == RH_SHAPE_BOX && cfg!(feature = "box"))
         || (tag == RH_SHAPE_SLAB && cfg!(feature = "slab"))
+        || (tag == RH_SHAPE_ORIENTED_BOX && cfg!(feature = "oriented_box"))
+        || (tag == RH_FAMILY_POLYGON && cfg!(feature = "polygon"))
+        || (tag == RH_FAMILY_POLYHEDRON && cfg!(feature = "polyhedron"))
 }
 
 /// The name of the status whose value is `status`, as the header spells it

@@ -13,7 +13,8 @@ use rayhit::glam::Vec3;
     feature = "plane",
     feature = "triangle",
     feature = "box",
-    feature = "slab"
+    feature = "slab",
+    feature = "oriented_box"
 ))]
 use rayhit::Surface;
 use rayhit::{Hit, Interval, Ray};
@@ -43,6 +44,41 @@ pub const RH_SHAPE_BOX: u32 = 4;
 /// Tag of a slab record: `rh_shape.data.slab`.
 pub const RH_SHAPE_SLAB: u32 = 5;
 
+/// Tag of an oriented box record: `rh_shape.data.oriented_box`.
+pub const RH_SHAPE_ORIENTED_BOX: u32 = 6;
+
+/// The family of polygons, for `rh_family_available`. Polygons are not
+/// records: `rh_polygon_intersect` takes the vertices by pointer, and an
+/// `rh_shape` with this tag is `RH_ERR_UNKNOWN_TAG`.
+pub const RH_FAMILY_POLYGON: u32 = 7;
+
+/// The family of convex polyhedra, for `rh_family_available`. Polyhedra are
+/// not records either: `rh_polyhedron_build` fills an `rh_polyhedron`, and
+/// an `rh_shape` with this tag is `RH_ERR_UNKNOWN_TAG`. (Triangle meshes,
+/// `rh_mesh_intersect`, are the family `RH_SHAPE_TRIANGLE`.)
+pub const RH_FAMILY_POLYHEDRON: u32 = 8;
+
+/// The most vertices of one polygon: 65 536 (rayhit's `MAX_VERTICES`). A
+/// polygon call costs O(count): its validation and its query are each one
+/// pass over the vertices.
+pub const RH_MAX_POLYGON_VERTICES: usize = 1 << 16;
+
+/// The most vertices one mesh call accepts: 2^20. The vertex count bounds
+/// only the memory the call may read (12 MiB, so that the slice is well
+/// inside the address space of a 32-bit target); its time is bounded by
+/// the triangle count, at most `RH_MAX_SHAPES`.
+pub const RH_MAX_MESH_VERTICES: usize = 1 << 20;
+
+/// The most planes of one polyhedron: 32. A built `rh_polyhedron` holds
+/// this many, and a query on it needs about 1.1 KiB of stack for rayhit's
+/// `ConvexPolyhedron<32>`.
+pub const RH_MAX_POLYHEDRON_PLANES: usize = 32;
+
+/// The most points `rh_polyhedron_from_points` takes: 64. Its hull costs
+/// O(count⁴) (each of the count³/6 triples tested against every point):
+/// about 4·10⁶ dot products at 64, once, when the polyhedron is built.
+pub const RH_MAX_HULL_POINTS: usize = 64;
+
 /// Flag: cull back faces. A ray crossing the surface along its normal (from
 /// the inside of the half-space, for a plane; from behind the winding, for a
 /// triangle) does not hit it. Taken by planes and triangles; any other
@@ -53,9 +89,10 @@ pub const RH_FLAG_ONE_SIDED: u32 = 1 << 0;
 ///
 /// The payload is sized for the largest fixed-size closed form planned (a
 /// quadric's ten coefficients), with room to spare, so that families added
-/// later fit in the same 56-byte record (a triangle takes 9 words, a box
-/// 6, a slab 5); families with variable-size data (polygons, CSG programs) will carry
-/// a pointer and a count in it.
+/// later fit in the same 56-byte record (a triangle takes 9 words, an
+/// oriented box 10, a box 6, a slab 5). Families with variable-size data
+/// (polygons, meshes, polyhedra) are not records: a pointer would make the
+/// record 8-byte aligned on 64-bit hosts, so they have calls of their own.
 pub const RH_SHAPE_PAYLOAD_WORDS: usize = 12;
 
 /// A point or a vector.
@@ -178,6 +215,73 @@ pub struct rh_slab {
     pub hi: f32,
 }
 
+/// A rotation as a unit quaternion `w + x i + y j + z k`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_quat {
+    /// The i component.
+    pub x: f32,
+    /// The j component.
+    pub y: f32,
+    /// The k component.
+    pub z: f32,
+    /// The real part.
+    pub w: f32,
+}
+
+/// The solid box of half extents `half_extents` along its own axes, turned
+/// by `rotation` and centred at `centre`: the points
+/// `centre + R * (u * h.x, v * h.y, s * h.z)` with `|u|, |v|, |s| <= 1`.
+/// Takes no flags.
+///
+/// rayhit intersects it as the cube [-1, 1]^3 placed by an affine instance
+/// (the ray taken into the cube's space, t and the normal brought back), so
+/// the hit is the face the ray enters by or, from inside, leaves by, and
+/// rays through edges and corners are never lost. Validated on every call,
+/// in this order: `centre` finite, each half extent finite and positive,
+/// `rotation` finite and of unit length within 2^-10 (it is normalised),
+/// the box not too large (half extents up to 2^32), `centre` within 2^40
+/// of zero, and the box not so thin that f32 cannot invert its transform
+/// (sides in a ratio beyond about 1 : 20 000).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct rh_oriented_box {
+    /// The centre.
+    pub centre: rh_vec3,
+    /// Half the side along each of the box's own axes, before the rotation.
+    pub half_extents: rh_vec3,
+    /// The box's orientation.
+    pub rotation: rh_quat,
+}
+
+/// A convex polyhedron made by `rh_polyhedron_build` or
+/// `rh_polyhedron_from_points`: up to `RH_MAX_POLYHEDRON_PLANES`
+/// half-spaces `a*x + b*y + c*z + d <= 0`, their bounds, and a seal over
+/// both (544 bytes, 4-byte aligned).
+///
+/// Building does the expensive validation once (boundedness, emptiness and
+/// the bounds of the vertices, O(count^4)); a query checks the seal and
+/// each plane again (O(count)). Treat the record as read-only: it may be
+/// copied (even into flash) but a record not made by the build calls, or
+/// changed since, is `RH_ERR_POLYHEDRON_NOT_BUILT` (the seal is a 32-bit
+/// checksum, so a change is missed with odds of about 2^-32; the answers
+/// on such a record are then still finite and never a crash, but not
+/// rayhit's).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct rh_polyhedron {
+    /// The number of planes, 4 to `RH_MAX_POLYHEDRON_PLANES`.
+    pub count: u32,
+    /// The checksum of `count`, `planes[0 .. count)` and `bounds`.
+    pub seal: u32,
+    /// The planes; `planes[i]` is face i, which `rh_hit.shape` names. From
+    /// points, the hull's face planes (each scaled by a power of two).
+    pub planes: [rh_plane; RH_MAX_POLYHEDRON_PLANES],
+    /// A box around the vertices, rounded outward (infinite for a sliver
+    /// whose vertices f32 cannot place).
+    pub bounds: rh_box,
+}
+
 /// The parameters of a shape: the member named by `rh_shape.tag`.
 ///
 /// Only that member is read, so only it need be initialised. `words` fixes
@@ -195,6 +299,8 @@ pub union rh_shape_data {
     pub r#box: rh_box,
     /// With `RH_SHAPE_SLAB`.
     pub slab: rh_slab,
+    /// With `RH_SHAPE_ORIENTED_BOX`.
+    pub oriented_box: rh_oriented_box,
     /// The payload as raw words; no family reads it.
     pub words: [u32; RH_SHAPE_PAYLOAD_WORDS],
 }
@@ -209,7 +315,8 @@ pub union rh_shape_data {
 #[derive(Clone, Copy)]
 pub struct rh_shape {
     /// `RH_SHAPE_SPHERE`, `RH_SHAPE_PLANE`, `RH_SHAPE_TRIANGLE`,
-    /// `RH_SHAPE_BOX`, `RH_SHAPE_SLAB`: which member of `data`.
+    /// `RH_SHAPE_BOX`, `RH_SHAPE_SLAB`, `RH_SHAPE_ORIENTED_BOX`: which
+    /// member of `data`.
     /// Any other value is `RH_ERR_UNKNOWN_TAG`.
     pub tag: u32,
     /// `RH_FLAG_*` bits the family takes; 0 for none. Others are
@@ -240,8 +347,10 @@ pub struct rh_hit {
     /// started there does not hit the surface again at t = 0. Finite and
     /// >= 0.
     pub error: f32,
-    /// The index of the shape hit in the array passed in (0 for the
-    /// one-shape calls). On equal t the lowest index wins.
+    /// The index of the shape hit in the array passed in: the record for
+    /// `rh_intersect`, the triangle for `rh_mesh_intersect`, the face (its
+    /// plane's index) for `rh_polyhedron_intersect`, 0 for the other
+    /// one-shape calls. On equal t the lowest index wins.
     pub shape: u32,
     /// Whether the ray enters the solid here (crosses against the normal).
     pub entering: bool,
@@ -257,6 +366,14 @@ const _: () = {
     assert!(size_of::<rh_triangle>() == 36 && align_of::<rh_triangle>() == 4);
     assert!(size_of::<rh_box>() == 24 && align_of::<rh_box>() == 4);
     assert!(size_of::<rh_slab>() == 20 && align_of::<rh_slab>() == 4);
+    assert!(size_of::<rh_quat>() == 16 && align_of::<rh_quat>() == 4);
+    assert!(size_of::<rh_oriented_box>() == 40 && align_of::<rh_oriented_box>() == 4);
+    assert!(size_of::<rh_polyhedron>() == 544 && align_of::<rh_polyhedron>() == 4);
+    // The slices the pointer calls borrow in place: a vertex array as
+    // glam's `Vec3` (`#[repr(C)]`, three f32s), a plane array as rayhit's
+    // `[f32; 4]`, an index array as `[u32; 3]` triples.
+    assert!(size_of::<rh_vec3>() == size_of::<Vec3>() && align_of::<Vec3>() == 4);
+    assert!(size_of::<rh_plane>() == size_of::<[f32; 4]>() && align_of::<[f32; 4]>() == 4);
     assert!(size_of::<rh_shape_data>() == 4 * RH_SHAPE_PAYLOAD_WORDS);
     assert!(size_of::<rh_shape>() == 56 && align_of::<rh_shape>() == 4);
     assert!(size_of::<rh_hit>() == 40 && align_of::<rh_hit>() == 4);
@@ -355,6 +472,19 @@ impl rh_shape {
         }
     }
 
+    /// An oriented box record, its payload's other words zero.
+    pub fn oriented_box(oriented_box: rh_oriented_box) -> rh_shape {
+        let mut data = rh_shape_data {
+            words: [0; RH_SHAPE_PAYLOAD_WORDS],
+        };
+        data.oriented_box = oriented_box;
+        rh_shape {
+            tag: RH_SHAPE_ORIENTED_BOX,
+            flags: 0,
+            data,
+        }
+    }
+
     /// The validated shape, or why not: in this order, an unknown tag, a
     /// family not compiled in, flags the family does not take, and the
     /// family constructor's error.
@@ -363,9 +493,9 @@ impl rh_shape {
     ///
     /// The member of `data` that `tag` names must be initialised (a record
     /// made by [`rh_shape::sphere`], [`rh_shape::plane`],
-    /// [`rh_shape::triangle`], [`rh_shape::aabb`] or [`rh_shape::slab`], or
-    /// filled in by C as
-    /// `rh_shape` documents).
+    /// [`rh_shape::triangle`], [`rh_shape::aabb`], [`rh_shape::slab`] or
+    /// [`rh_shape::oriented_box`], or filled in by C as `rh_shape`
+    /// documents).
     pub(crate) unsafe fn validate(&self) -> Result<Shape, rh_status> {
         match self.tag {
             // SAFETY: the tag names the sphere member, which the caller
@@ -380,6 +510,8 @@ impl rh_shape {
             RH_SHAPE_BOX => unsafe { self.data.r#box }.validate(self.flags),
             // SAFETY: as above, for the slab member.
             RH_SHAPE_SLAB => unsafe { self.data.slab }.validate(self.flags),
+            // SAFETY: as above, for the oriented box member.
+            RH_SHAPE_ORIENTED_BOX => unsafe { self.data.oriented_box }.validate(self.flags),
             _ => Err(RH_ERR_UNKNOWN_TAG),
         }
     }
@@ -392,11 +524,12 @@ impl rh_shape {
         feature = "plane",
         feature = "triangle",
         feature = "box",
-        feature = "slab"
+        feature = "slab",
+        feature = "oriented_box"
     )),
     allow(dead_code)
 )]
-fn check_flags(flags: u32, allowed: u32) -> Result<(), rh_status> {
+pub(crate) fn check_flags(flags: u32, allowed: u32) -> Result<(), rh_status> {
     if flags & !allowed == 0 {
         Ok(())
     } else {
@@ -504,6 +637,31 @@ impl rh_slab {
     }
 }
 
+impl rh_oriented_box {
+    /// The validated oriented box (oriented boxes take no flags), or the
+    /// status of the refusal: `RH_ERR_NOT_COMPILED_IN` without the
+    /// `oriented_box` feature.
+    pub(crate) fn validate(&self, flags: u32) -> Result<Shape, rh_status> {
+        #[cfg(feature = "oriented_box")]
+        {
+            check_flags(flags, 0)?;
+            let q = self.rotation;
+            let rotation = rayhit::glam::Quat::from_xyzw(q.x, q.y, q.z, q.w);
+            let oriented_box = rayhit::Instance::oriented_box(
+                self.centre.into(),
+                self.half_extents.into(),
+                rotation,
+            )?;
+            Ok(Shape::OrientedBox(oriented_box))
+        }
+        #[cfg(not(feature = "oriented_box"))]
+        {
+            let _ = (self, flags);
+            Err(RH_ERR_NOT_COMPILED_IN)
+        }
+    }
+}
+
 /// A validated shape of any family compiled in.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Shape {
@@ -522,6 +680,9 @@ pub(crate) enum Shape {
     /// A slab.
     #[cfg(feature = "slab")]
     Slab(rayhit::Slab),
+    /// An oriented box.
+    #[cfg(feature = "oriented_box")]
+    OrientedBox(rayhit::OrientedBox),
 }
 
 impl Shape {
@@ -532,7 +693,8 @@ impl Shape {
             feature = "plane",
             feature = "triangle",
             feature = "box",
-            feature = "slab"
+            feature = "slab",
+            feature = "oriented_box"
         )),
         allow(unused_variables)
     )]
@@ -548,6 +710,8 @@ impl Shape {
             Shape::Aabb(b) => b.closest_hit(ray, range),
             #[cfg(feature = "slab")]
             Shape::Slab(s) => s.closest_hit(ray, range),
+            #[cfg(feature = "oriented_box")]
+            Shape::OrientedBox(b) => b.closest_hit(ray, range),
         }
     }
 
@@ -558,7 +722,8 @@ impl Shape {
             feature = "plane",
             feature = "triangle",
             feature = "box",
-            feature = "slab"
+            feature = "slab",
+            feature = "oriented_box"
         )),
         allow(unused_variables)
     )]
@@ -574,6 +739,8 @@ impl Shape {
             Shape::Aabb(b) => b.any_hit(ray, range),
             #[cfg(feature = "slab")]
             Shape::Slab(s) => s.any_hit(ray, range),
+            #[cfg(feature = "oriented_box")]
+            Shape::OrientedBox(b) => b.any_hit(ray, range),
         }
     }
 }

@@ -8,8 +8,10 @@ use core::ffi::CStr;
 /// The values are stable and grouped by what was refused: 2-15 the call's
 /// own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
 /// family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes,
-/// 112 slabs; later families take the next blocks). Each value of a family's block is
-/// one of rayhit's typed constructor errors for that family.
+/// 112 slabs, 128 oriented boxes, 144 polygons, 160 polyhedra, 176
+/// meshes; later families take the next blocks). Each value of a family's
+/// block is one of rayhit's typed constructor errors for that family (a
+/// mesh's triangles give the triangle block's).
 ///
 /// A call checks its inputs in a documented order (see `rh_intersect`) and
 /// returns the status of the first refusal, so equal inputs give equal
@@ -125,6 +127,91 @@ pub enum rh_status {
     RH_ERR_SLAB_NORMAL_SKEWED = 116,
     /// `lo > hi`: the slab would be empty (`lo == hi` is accepted).
     RH_ERR_SLAB_INVERTED = 117,
+
+    /// A component of the oriented box's centre is NaN or infinite.
+    RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE = 128,
+    /// A half extent of the oriented box is NaN, infinite, zero or negative.
+    RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID = 129,
+    /// The oriented box's quaternion is not finite, or its length is not 1
+    /// to within 2^-10.
+    RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT = 130,
+    /// A component of the oriented box's centre exceeds `MAX_COORD` in
+    /// magnitude.
+    RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR = 131,
+    /// A half extent of the oriented box is beyond rayhit's `MAX_SCALE`
+    /// (2^32), or so small that its inverse is (below about 2^-32).
+    RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE = 132,
+    /// The oriented box's transform is singular in f32 (its determinant
+    /// underflows).
+    RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE = 133,
+    /// The oriented box is too thin for f32 to invert its transform: its
+    /// sides are in a ratio beyond rayhit's `MAX_CONDITION` (2^16) or so.
+    RH_ERR_ORIENTED_BOX_ILL_CONDITIONED = 134,
+
+    /// The polygon has fewer than 3 vertices.
+    RH_ERR_POLYGON_TOO_FEW_VERTICES = 144,
+    /// The polygon has more than `RH_MAX_POLYGON_VERTICES` vertices.
+    RH_ERR_POLYGON_TOO_MANY_VERTICES = 145,
+    /// A component of a vertex of the polygon is NaN or infinite (the
+    /// vertices are checked in order, each for this and then
+    /// `RH_ERR_POLYGON_VERTEX_TOO_FAR`).
+    RH_ERR_POLYGON_VERTEX_NOT_FINITE = 146,
+    /// A component of a vertex of the polygon exceeds `MAX_COORD` in
+    /// magnitude.
+    RH_ERR_POLYGON_VERTEX_TOO_FAR = 147,
+    /// A vertex of the polygon equals the next one (the last, the first): an
+    /// edge of zero length.
+    RH_ERR_POLYGON_REPEATED_VERTEX = 148,
+    /// The polygon's bounding box is below rayhit's `MIN_EXTENT` (2^-40) on
+    /// every axis.
+    RH_ERR_POLYGON_TOO_SMALL = 149,
+    /// The polygon has zero area or collinear vertices, or so nearly that
+    /// f32 cannot tell which way it faces (its area below 2^-18 of Newell's
+    /// terms).
+    RH_ERR_POLYGON_DEGENERATE = 150,
+    /// A vertex of the polygon lies off its plane by more than rayhit's
+    /// planarity tolerance (2^-16 of its extent, plus rounding).
+    RH_ERR_POLYGON_NOT_PLANAR = 151,
+
+    /// More planes than `RH_MAX_POLYHEDRON_PLANES`; from points, a hull with
+    /// more faces than that.
+    RH_ERR_POLYHEDRON_TOO_MANY_PLANES = 160,
+    /// A plane coefficient or a point coordinate of the polyhedron is NaN or
+    /// infinite (planes and points are checked in order).
+    RH_ERR_POLYHEDRON_NOT_FINITE = 161,
+    /// A plane of the polyhedron has the normal (a, b, c) = 0.
+    RH_ERR_POLYHEDRON_NORMAL_ZERO = 162,
+    /// A non-zero normal component of a plane of the polyhedron is below
+    /// 2^-100 of the largest.
+    RH_ERR_POLYHEDRON_NORMAL_SKEWED = 163,
+    /// A plane of the polyhedron lies farther than `MAX_COORD` from the
+    /// origin, or a point has a coordinate beyond it.
+    RH_ERR_POLYHEDRON_TOO_FAR = 164,
+    /// The half-spaces bound no finite region: fewer than four, or their
+    /// normals leave a direction no face faces.
+    RH_ERR_POLYHEDRON_UNBOUNDED = 165,
+    /// The half-spaces have no common point.
+    RH_ERR_POLYHEDRON_EMPTY = 166,
+    /// Fewer than four points for a hull.
+    RH_ERR_POLYHEDRON_TOO_FEW_POINTS = 167,
+    /// A point of the hull equals an earlier one.
+    RH_ERR_POLYHEDRON_REPEATED_POINT = 168,
+    /// All points of the hull lie on one plane or line: they span no
+    /// volume.
+    RH_ERR_POLYHEDRON_COPLANAR = 169,
+    /// More points than `RH_MAX_HULL_POINTS` for a hull.
+    RH_ERR_POLYHEDRON_TOO_MANY_POINTS = 170,
+    /// The `rh_polyhedron` was not made by `rh_polyhedron_build` or
+    /// `rh_polyhedron_from_points`, or was changed since: its seal does not
+    /// match its contents, or its count is out of range.
+    RH_ERR_POLYHEDRON_NOT_BUILT = 171,
+
+    /// A triangle of the mesh names a vertex index not below the vertex
+    /// count (the triangles are checked in order, each for this and then
+    /// the `RH_ERR_TRIANGLE_*` errors of its vertices).
+    RH_ERR_MESH_INDEX_OUT_OF_RANGE = 176,
+    /// The mesh's vertex count exceeds `RH_MAX_MESH_VERTICES`.
+    RH_ERR_MESH_TOO_MANY_VERTICES = 177,
 }
 
 use rh_status::*;
@@ -173,6 +260,35 @@ impl rh_status {
             115 => RH_ERR_SLAB_FACE_TOO_FAR,
             116 => RH_ERR_SLAB_NORMAL_SKEWED,
             117 => RH_ERR_SLAB_INVERTED,
+            128 => RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE,
+            129 => RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+            130 => RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+            131 => RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR,
+            132 => RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE,
+            133 => RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE,
+            134 => RH_ERR_ORIENTED_BOX_ILL_CONDITIONED,
+            144 => RH_ERR_POLYGON_TOO_FEW_VERTICES,
+            145 => RH_ERR_POLYGON_TOO_MANY_VERTICES,
+            146 => RH_ERR_POLYGON_VERTEX_NOT_FINITE,
+            147 => RH_ERR_POLYGON_VERTEX_TOO_FAR,
+            148 => RH_ERR_POLYGON_REPEATED_VERTEX,
+            149 => RH_ERR_POLYGON_TOO_SMALL,
+            150 => RH_ERR_POLYGON_DEGENERATE,
+            151 => RH_ERR_POLYGON_NOT_PLANAR,
+            160 => RH_ERR_POLYHEDRON_TOO_MANY_PLANES,
+            161 => RH_ERR_POLYHEDRON_NOT_FINITE,
+            162 => RH_ERR_POLYHEDRON_NORMAL_ZERO,
+            163 => RH_ERR_POLYHEDRON_NORMAL_SKEWED,
+            164 => RH_ERR_POLYHEDRON_TOO_FAR,
+            165 => RH_ERR_POLYHEDRON_UNBOUNDED,
+            166 => RH_ERR_POLYHEDRON_EMPTY,
+            167 => RH_ERR_POLYHEDRON_TOO_FEW_POINTS,
+            168 => RH_ERR_POLYHEDRON_REPEATED_POINT,
+            169 => RH_ERR_POLYHEDRON_COPLANAR,
+            170 => RH_ERR_POLYHEDRON_TOO_MANY_POINTS,
+            171 => RH_ERR_POLYHEDRON_NOT_BUILT,
+            176 => RH_ERR_MESH_INDEX_OUT_OF_RANGE,
+            177 => RH_ERR_MESH_TOO_MANY_VERTICES,
             _ => return None,
         })
     }
@@ -225,6 +341,35 @@ impl rh_status {
             RH_ERR_SLAB_FACE_TOO_FAR => c"RH_ERR_SLAB_FACE_TOO_FAR",
             RH_ERR_SLAB_NORMAL_SKEWED => c"RH_ERR_SLAB_NORMAL_SKEWED",
             RH_ERR_SLAB_INVERTED => c"RH_ERR_SLAB_INVERTED",
+            RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE => c"RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE",
+            RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID => c"RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID",
+            RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT => c"RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT",
+            RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR => c"RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR",
+            RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE => c"RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE",
+            RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE => c"RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE",
+            RH_ERR_ORIENTED_BOX_ILL_CONDITIONED => c"RH_ERR_ORIENTED_BOX_ILL_CONDITIONED",
+            RH_ERR_POLYGON_TOO_FEW_VERTICES => c"RH_ERR_POLYGON_TOO_FEW_VERTICES",
+            RH_ERR_POLYGON_TOO_MANY_VERTICES => c"RH_ERR_POLYGON_TOO_MANY_VERTICES",
+            RH_ERR_POLYGON_VERTEX_NOT_FINITE => c"RH_ERR_POLYGON_VERTEX_NOT_FINITE",
+            RH_ERR_POLYGON_VERTEX_TOO_FAR => c"RH_ERR_POLYGON_VERTEX_TOO_FAR",
+            RH_ERR_POLYGON_REPEATED_VERTEX => c"RH_ERR_POLYGON_REPEATED_VERTEX",
+            RH_ERR_POLYGON_TOO_SMALL => c"RH_ERR_POLYGON_TOO_SMALL",
+            RH_ERR_POLYGON_DEGENERATE => c"RH_ERR_POLYGON_DEGENERATE",
+            RH_ERR_POLYGON_NOT_PLANAR => c"RH_ERR_POLYGON_NOT_PLANAR",
+            RH_ERR_POLYHEDRON_TOO_MANY_PLANES => c"RH_ERR_POLYHEDRON_TOO_MANY_PLANES",
+            RH_ERR_POLYHEDRON_NOT_FINITE => c"RH_ERR_POLYHEDRON_NOT_FINITE",
+            RH_ERR_POLYHEDRON_NORMAL_ZERO => c"RH_ERR_POLYHEDRON_NORMAL_ZERO",
+            RH_ERR_POLYHEDRON_NORMAL_SKEWED => c"RH_ERR_POLYHEDRON_NORMAL_SKEWED",
+            RH_ERR_POLYHEDRON_TOO_FAR => c"RH_ERR_POLYHEDRON_TOO_FAR",
+            RH_ERR_POLYHEDRON_UNBOUNDED => c"RH_ERR_POLYHEDRON_UNBOUNDED",
+            RH_ERR_POLYHEDRON_EMPTY => c"RH_ERR_POLYHEDRON_EMPTY",
+            RH_ERR_POLYHEDRON_TOO_FEW_POINTS => c"RH_ERR_POLYHEDRON_TOO_FEW_POINTS",
+            RH_ERR_POLYHEDRON_REPEATED_POINT => c"RH_ERR_POLYHEDRON_REPEATED_POINT",
+            RH_ERR_POLYHEDRON_COPLANAR => c"RH_ERR_POLYHEDRON_COPLANAR",
+            RH_ERR_POLYHEDRON_TOO_MANY_POINTS => c"RH_ERR_POLYHEDRON_TOO_MANY_POINTS",
+            RH_ERR_POLYHEDRON_NOT_BUILT => c"RH_ERR_POLYHEDRON_NOT_BUILT",
+            RH_ERR_MESH_INDEX_OUT_OF_RANGE => c"RH_ERR_MESH_INDEX_OUT_OF_RANGE",
+            RH_ERR_MESH_TOO_MANY_VERTICES => c"RH_ERR_MESH_TOO_MANY_VERTICES",
         }
     }
 }
@@ -324,6 +469,80 @@ impl From<rayhit::SlabError> for rh_status {
                 P::OffsetTooFar => RH_ERR_SLAB_FACE_TOO_FAR,
                 P::NormalSkewed => RH_ERR_SLAB_NORMAL_SKEWED,
             },
+        }
+    }
+}
+
+/// Each of rayhit's instance errors that an oriented box can give has its
+/// status (no wildcard, as above). A non-finite matrix can only come from
+/// half extents whose product with the rotation overflows, so it is a size
+/// out of range, as is a matrix or inverse beyond `MAX_SCALE`.
+#[cfg(feature = "oriented_box")]
+impl From<rayhit::InstanceError> for rh_status {
+    fn from(error: rayhit::InstanceError) -> rh_status {
+        use rayhit::InstanceError as E;
+        match error {
+            E::TranslationNotFinite => RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE,
+            E::HalfExtentsInvalid => RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+            E::RotationNotUnit => RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+            E::TranslationTooFar => RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR,
+            E::LinearNotFinite | E::ScaleOutOfRange => RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE,
+            E::NotInvertible => RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE,
+            E::IllConditioned => RH_ERR_ORIENTED_BOX_ILL_CONDITIONED,
+        }
+    }
+}
+
+/// Each of rayhit's polygon errors has its status (no wildcard, as above);
+/// the vertex index an error carries is not part of it.
+#[cfg(feature = "polygon")]
+impl From<rayhit::PolygonError> for rh_status {
+    fn from(error: rayhit::PolygonError) -> rh_status {
+        use rayhit::PolygonError as E;
+        match error {
+            E::TooFewVertices => RH_ERR_POLYGON_TOO_FEW_VERTICES,
+            E::TooManyVertices => RH_ERR_POLYGON_TOO_MANY_VERTICES,
+            E::VertexNotFinite(_) => RH_ERR_POLYGON_VERTEX_NOT_FINITE,
+            E::VertexTooFar(_) => RH_ERR_POLYGON_VERTEX_TOO_FAR,
+            E::RepeatedVertex(_) => RH_ERR_POLYGON_REPEATED_VERTEX,
+            E::TooSmall => RH_ERR_POLYGON_TOO_SMALL,
+            E::Degenerate => RH_ERR_POLYGON_DEGENERATE,
+            E::NotPlanar(_) => RH_ERR_POLYGON_NOT_PLANAR,
+        }
+    }
+}
+
+/// Each of rayhit's polyhedron errors has its status (no wildcard, as
+/// above). Bounds that are not finite and ordered come only from a record
+/// that the build calls did not write: `RH_ERR_POLYHEDRON_NOT_BUILT`.
+#[cfg(feature = "polyhedron")]
+impl From<rayhit::PolyhedronError> for rh_status {
+    fn from(error: rayhit::PolyhedronError) -> rh_status {
+        use rayhit::PolyhedronError as E;
+        match error {
+            E::TooManyPlanes { .. } => RH_ERR_POLYHEDRON_TOO_MANY_PLANES,
+            E::NotFinite { .. } => RH_ERR_POLYHEDRON_NOT_FINITE,
+            E::NormalZero { .. } => RH_ERR_POLYHEDRON_NORMAL_ZERO,
+            E::NormalSkewed { .. } => RH_ERR_POLYHEDRON_NORMAL_SKEWED,
+            E::TooFar { .. } => RH_ERR_POLYHEDRON_TOO_FAR,
+            E::Unbounded => RH_ERR_POLYHEDRON_UNBOUNDED,
+            E::Empty => RH_ERR_POLYHEDRON_EMPTY,
+            E::TooFewPoints => RH_ERR_POLYHEDRON_TOO_FEW_POINTS,
+            E::RepeatedPoint { .. } => RH_ERR_POLYHEDRON_REPEATED_POINT,
+            E::Coplanar => RH_ERR_POLYHEDRON_COPLANAR,
+            E::BoundsInvalid => RH_ERR_POLYHEDRON_NOT_BUILT,
+        }
+    }
+}
+
+/// Each of rayhit's mesh errors has its status: a bad triangle's is the
+/// triangle's (no wildcard, as above).
+#[cfg(feature = "triangle")]
+impl From<rayhit::MeshError> for rh_status {
+    fn from(error: rayhit::MeshError) -> rh_status {
+        match error {
+            rayhit::MeshError::IndexOutOfRange { .. } => RH_ERR_MESH_INDEX_OUT_OF_RANGE,
+            rayhit::MeshError::Triangle { error, .. } => error.into(),
         }
     }
 }

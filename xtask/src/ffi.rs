@@ -78,7 +78,22 @@ const HOST_FEATURE_SETS: &[&[&str]] = &[
     &[
         "--no-default-features",
         "--features",
-        "std,sphere,plane,triangle,box,slab",
+        "oriented_box,panic-handler",
+    ],
+    &[
+        "--no-default-features",
+        "--features",
+        "polygon,panic-handler",
+    ],
+    &[
+        "--no-default-features",
+        "--features",
+        "polyhedron,panic-handler",
+    ],
+    &[
+        "--no-default-features",
+        "--features",
+        "std,sphere,plane,triangle,box,slab,oriented_box,polygon,polyhedron",
     ],
 ];
 
@@ -212,9 +227,10 @@ pub fn run(args: &[String]) -> Result {
     );
 
     step("C host test (gcc, AddressSanitizer, UBSan)");
-    // RH_TEST_FAMILIES: the families each library holds, as bits 1 << tag.
+    // RH_TEST_FAMILIES: the families each library holds, as bits 1 << tag
+    // (tags 1-6, RH_FAMILY_POLYGON 7, RH_FAMILY_POLYHEDRON 8).
     for (sphere_only, families, name) in [
-        (false, "62", "host_test"),
+        (false, "510", "host_test"),
         (true, "2", "host_test_sphere_only"),
     ] {
         let binary = paths.out.join(name);
@@ -247,7 +263,7 @@ pub fn run(args: &[String]) -> Result {
             .args(M4F_FLAGS)
             .args(["-ffunction-sections", "-fdata-sections"])
             .args(["--specs=rdimon.specs", "-nostartfiles"])
-            .arg("-DRH_TEST_FAMILIES=62")
+            .arg("-DRH_TEST_FAMILIES=510")
             .arg("-I")
             .arg(paths.ffi.join("include"))
             .arg("-I")
