@@ -2,7 +2,8 @@
  * rayhit: ray-object intersection for microcontrollers, the C API of the
  * static library librayhit_ffi.a (crate rayhit-ffi). MIT OR Apache-2.0.
  *
- * Every function validates all of its input on every call and returns an
+ * Every function validates all of its input on every call (a polyhedron
+ * built once by rh_polyhedron_build, by the seal it wrote) and returns an
  * rh_status: RH_OK (a hit, written to *out_hit), RH_MISS, or the error that
  * names what was refused. No input is undefined behaviour, pointers aside:
  * a non-NULL, aligned pointer must point to what its function documents.
@@ -373,8 +374,8 @@ enum rh_status
    */
   RH_ERR_POLYGON_TOO_MANY_VERTICES = 145,
   /**
-   * A component of a vertex of the polygon is NaN or infinite (the
-   * vertices are checked in order, each for this and then
+   * A component of a vertex of the polygon is NaN or infinite (every
+   * vertex is checked for this before any for
    * `RH_ERR_POLYGON_VERTEX_TOO_FAR`).
    */
   RH_ERR_POLYGON_VERTEX_NOT_FINITE = 146,
@@ -1042,14 +1043,14 @@ rh_status rh_oriented_box_intersect(const struct rh_oriented_box *oriented_box,
  * quads) answer a ray through it exactly once between them.
  *
  * Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
- * or the first error, in this order: `vertices` NULL with `count` > 0,
- * `ray` or `out_hit` NULL, then misaligned (`RH_ERR_NULL_POINTER`,
- * `RH_ERR_MISALIGNED`, in parameter order); `count` above
+ * or the first error, in this order: each pointer in parameter order,
+ * NULL (`RH_ERR_NULL_POINTER`; `vertices` may be NULL when `count` is 0)
+ * then misaligned (`RH_ERR_MISALIGNED`); `count` above
  * `RH_MAX_POLYGON_VERTICES` (`RH_ERR_POLYGON_TOO_MANY_VERTICES`); the
  * range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built without
  * polygons); `RH_ERR_BAD_FLAGS`; then the `RH_ERR_POLYGON_*` errors in
- * rayhit's order (too few vertices, then each vertex in order not finite
- * or too far, a repeated vertex, too small, degenerate, not planar).
+ * rayhit's order (too few vertices; any vertex not finite; any vertex too
+ * far; a repeated vertex; too small; degenerate; not planar).
  *
  * The polygon is validated on every call, in one pass over its vertices
  * (Newell's normal and the planarity check), and the query is another:
@@ -1117,8 +1118,8 @@ rh_status rh_mesh_intersect(const struct rh_vec3 *vertices,
  * for i below `count`, into `*out`, for `rh_polyhedron_intersect`.
  *
  * Returns `RH_OK` and writes `*out`, or the first error (writing
- * nothing): `planes` NULL with `count` > 0 or `out` NULL, then misaligned
- * (in parameter order); `count` above `RH_MAX_POLYHEDRON_PLANES`
+ * nothing): each pointer in parameter order, NULL (`planes` may be NULL
+ * when `count` is 0) then misaligned; `count` above `RH_MAX_POLYHEDRON_PLANES`
  * (`RH_ERR_POLYHEDRON_TOO_MANY_PLANES`); `RH_ERR_NOT_COMPILED_IN` (a
  * library built without polyhedra); each plane in order not finite, with
  * a zero or skewed normal, or too far; fewer than four planes or an

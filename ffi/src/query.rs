@@ -503,14 +503,14 @@ fn check_at_most(count: usize, max: usize, too_many: rh_status) -> Result<(), rh
 /// quads) answer a ray through it exactly once between them.
 ///
 /// Returns `RH_OK` and writes `*out_hit` (`out_hit->shape` = 0), `RH_MISS`,
-/// or the first error, in this order: `vertices` NULL with `count` > 0,
-/// `ray` or `out_hit` NULL, then misaligned (`RH_ERR_NULL_POINTER`,
-/// `RH_ERR_MISALIGNED`, in parameter order); `count` above
+/// or the first error, in this order: each pointer in parameter order,
+/// NULL (`RH_ERR_NULL_POINTER`; `vertices` may be NULL when `count` is 0)
+/// then misaligned (`RH_ERR_MISALIGNED`); `count` above
 /// `RH_MAX_POLYGON_VERTICES` (`RH_ERR_POLYGON_TOO_MANY_VERTICES`); the
 /// range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built without
 /// polygons); `RH_ERR_BAD_FLAGS`; then the `RH_ERR_POLYGON_*` errors in
-/// rayhit's order (too few vertices, then each vertex in order not finite
-/// or too far, a repeated vertex, too small, degenerate, not planar).
+/// rayhit's order (too few vertices; any vertex not finite; any vertex too
+/// far; a repeated vertex; too small; degenerate; not planar).
 ///
 /// The polygon is validated on every call, in one pass over its vertices
 /// (Newell's normal and the planarity check), and the query is another:
@@ -753,8 +753,8 @@ unsafe fn build_polyhedron<T>(
 /// for i below `count`, into `*out`, for `rh_polyhedron_intersect`.
 ///
 /// Returns `RH_OK` and writes `*out`, or the first error (writing
-/// nothing): `planes` NULL with `count` > 0 or `out` NULL, then misaligned
-/// (in parameter order); `count` above `RH_MAX_POLYHEDRON_PLANES`
+/// nothing): each pointer in parameter order, NULL (`planes` may be NULL
+/// when `count` is 0) then misaligned; `count` above `RH_MAX_POLYHEDRON_PLANES`
 /// (`RH_ERR_POLYHEDRON_TOO_MANY_PLANES`); `RH_ERR_NOT_COMPILED_IN` (a
 /// library built without polyhedra); each plane in order not finite, with
 /// a zero or skewed normal, or too far; fewer than four planes or an

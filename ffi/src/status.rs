@@ -152,8 +152,8 @@ pub enum rh_status {
     RH_ERR_POLYGON_TOO_FEW_VERTICES = 144,
     /// The polygon has more than `RH_MAX_POLYGON_VERTICES` vertices.
     RH_ERR_POLYGON_TOO_MANY_VERTICES = 145,
-    /// A component of a vertex of the polygon is NaN or infinite (the
-    /// vertices are checked in order, each for this and then
+    /// A component of a vertex of the polygon is NaN or infinite (every
+    /// vertex is checked for this before any for
     /// `RH_ERR_POLYGON_VERTEX_TOO_FAR`).
     RH_ERR_POLYGON_VERTEX_NOT_FINITE = 146,
     /// A component of a vertex of the polygon exceeds `MAX_COORD` in

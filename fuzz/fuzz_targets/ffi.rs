@@ -1,80 +1,148 @@
 //! Fuzz target `ffi`: the C API of `rayhit-ffi` driven with arbitrary
-//! bytes as shape records, rays, ranges, counts and pointer faults, checked
-//! against an oracle written from the header's documentation and rayhit's
-//! Rust API.
+//! bytes as shape records, vertex, index, plane and point arrays, rays,
+//! ranges, counts and pointer faults, checked against an oracle written
+//! from the header's documentation and rayhit's Rust API.
 //!
 //! # Input
 //!
-//! Byte 0 selects raw or structured geometry (see the crate docs); then:
+//! Byte 0 selects raw or structured geometry (see the crate docs) and the
+//! mode: 192 and above fuzz the pointer calls (polygon, mesh, polyhedron),
+//! anything below the record calls. Bytes past the end read as zero.
+//!
+//! ## Record mode
 //!
 //! 1. the scale s = 2^k, k in [−20, 40] (1 byte), and the number of records
 //!    n in [0, 8] (1 byte);
 //! 2. each record's kind (1 byte) and contents: all 56 bytes raw (tag and
-//!    flags too); a tag among 0–6 and `u32::MAX` with raw flags and payload;
-//!    a plausible sphere (centre in s·[−1, 1]³, radius s·2^−j·[1, 2]),
-//!    plane (a normal in [−1, 1]³ through a point in s·[−1, 1]³), triangle
-//!    (vertices in a cube of side s·2^−j somewhere in s·[−1, 1]³, or, one
-//!    time in three, sharing an edge with the previous triangle, reversed,
-//!    as a mesh does), box (centre in s·[−1, 1]³, half-sizes
-//!    s·2^−j·[0, 1], one axis flat one time in eight), or slab (a normal in
-//!    [−1, 1]³ around a point in s·[−1, 1]³, thickness s·2^−j·[0, 1]),
-//!    each with flags 0
-//!    three times in four, else `RH_FLAG_ONE_SIDED` or raw;
+//!    flags too); a tag among 0–8 and `u32::MAX` with raw flags and payload
+//!    (7 and 8 are the family ids of polygons and polyhedra, which are not
+//!    record tags); a plausible sphere (centre in s·[−1, 1]³, radius
+//!    s·2^−j·[1, 2]), plane (a normal in [−1, 1]³ through a point in
+//!    s·[−1, 1]³), triangle (vertices in a cube of side s·2^−j somewhere in
+//!    s·[−1, 1]³, or, one time in three, sharing an edge with the previous
+//!    triangle, reversed, as a mesh does), box (centre in s·[−1, 1]³,
+//!    half-sizes s·2^−j·[0, 1], one axis flat one time in eight), slab (a
+//!    normal in [−1, 1]³ around a point in s·[−1, 1]³, thickness
+//!    s·2^−j·[0, 1]), or oriented box (centre in s·[−1, 1]³, half extents
+//!    s·2^−j·[0, 1], one of them zero, negative or NaN one time in eight, a
+//!    quaternion of 4 signed bytes, normalised seven times in eight; one
+//!    time in sixteen the centre beyond `MAX_COORD`), each
+//!    with flags 0 three times in four, else `RH_FLAG_ONE_SIDED` or raw;
 //! 3. the ray: raw f32 bits in raw mode, else an origin in 2s·[−1, 1]³ aimed
 //!    at a record's point (one time in two: a sphere's centre, a point of a
 //!    plane, a triangle's vertex, edge midpoint or inside, a box's corner,
-//!    edge midpoint or centre), random, or along an axis;
+//!    edge midpoint or centre, an oriented box's centre or corner), random,
+//!    or along an axis;
 //! 4. the t range ([`Bytes::range`]);
 //! 5. a fault byte: one time in eight, its next byte's bits make each
 //!    pointer NULL or misaligned; one time in sixteen the count becomes
 //!    `RH_MAX_SHAPES` + 1 or more (the array still holds n records).
 //!
+//! ## Pointer mode
+//!
+//! 1. the scale (1 byte), the call (1 byte: `rh_polygon_intersect`,
+//!    `rh_mesh_intersect`, `rh_polyhedron_build` or
+//!    `rh_polyhedron_from_points`, the last two followed by
+//!    `rh_polyhedron_intersect`), and a ball every shape is made in: a
+//!    centre in s·[−1, 1]³ and a radius r = s·2^−j·[1/2, 1];
+//! 2. the array: a polygon of n in [0, 12] vertices, raw one time in four
+//!    (always in raw mode), else a regular or star polygon of radius r
+//!    around the centre in a random plane, one time in four jittered off
+//!    it by r·2^−m, sometimes reversed, one time in eight with a vertex
+//!    repeated; a mesh of up to 12 vertices (raw one time in eight, else in
+//!    the centre's cube of half-side r) and up to 8 index triples (three
+//!    distinct indices in range, else one time in sixteen raw indices,
+//!    often repeated or out of range); up to 12 planes (raw one time in
+//!    eight, else tangent to the ball, the first four near a regular
+//!    tetrahedron's one time in two, one in sixteen turned inside out) or
+//!    33; 1 to 19 points in the ball (raw one time in sixteen, one time in
+//!    sixteen a repeat of the previous one, all on one plane one time in
+//!    eight) or 65; then, for a polygon or a mesh, flags as in record mode;
+//! 3. the ray, as in record mode but aimed within r·2^−(2+i) (i in
+//!    [0, 23]) of the polygon's centre, a vertex or an edge midpoint, a
+//!    triangle's centroid, edge midpoint or vertex, or the ball's centre
+//!    or a point in it; then the range;
+//! 4. a tamper byte for the built polyhedron record: one time in eight a
+//!    byte flipped; one in eight a word set (raw, a small count, or a
+//!    small value) and the seal recomputed, a forged record; one in eight
+//!    the record zeroed;
+//! 5. a fault byte: one time in eight, a word whose 3-bit fields make each
+//!    pointer (array, indices, polyhedron record, ray, output) NULL or
+//!    misaligned, one time in eight each; one time in sixteen the count
+//!    passed (for a mesh, the vertex or the triangle count) is beyond its
+//!    bound (the array still holds what was decoded).
+//!
 //! # Invariants
 //!
 //! For `rh_intersect`, `rh_any_hit`, `rh_shape_check` and, on each record,
 //! `rh_sphere_intersect`, `rh_plane_intersect`, `rh_triangle_intersect`,
-//! `rh_box_intersect` or `rh_slab_intersect` (by its tag; any other tag's
-//! payload read as a sphere):
+//! `rh_box_intersect`, `rh_slab_intersect` or `rh_oriented_box_intersect`
+//! (by its tag; any other tag's payload read as a sphere), and in pointer
+//! mode for `rh_polygon_intersect`, `rh_mesh_intersect`,
+//! `rh_polyhedron_build`, `rh_polyhedron_from_points` and
+//! `rh_polyhedron_intersect`:
 //!
 //! - the status is the oracle's: the first refusal in the documented order
-//!   (pointers, count, range, ray, then each record's tag, flags and
-//!   constructor error, mapped by a table written here from the header), or
-//!   `RH_OK`/`RH_MISS` from rayhit's own queries on the same validated
-//!   shapes;
-//! - on `RH_OK` the hit is bit for bit the closest of rayhit's hits over
-//!   the shapes (each queried on the whole range, the lowest index on equal
-//!   t), its t is finite and strictly inside the range, its normal finite
-//!   and unit, its error finite and ≥ 0, `ray.at(t)` within that error of
-//!   the exact surface (the f64 reference), and its index is below n;
+//!   (pointers, counts, range, ray, flags, then each record's tag, flags and
+//!   constructor error or the array's constructor error, mapped by tables
+//!   written here from the header), or `RH_OK`/`RH_MISS` from rayhit's own
+//!   queries on the same validated shapes (`Instance::oriented_box`,
+//!   `Polygon`, `TriangleMesh`, `ConvexPolyhedron::<32>`);
+//! - on `RH_OK` the hit is bit for bit rayhit's (the closest over the
+//!   shapes, each queried on the whole range, the lowest index on equal t;
+//!   the mesh's triangle; the polyhedron's face), its t is finite and
+//!   strictly inside the range, its normal finite and unit, its error
+//!   finite and ≥ 0, `ray.at(t)` within that error of the exact surface
+//!   (the f64 reference: the triangle's, polygon's or face's plane, the
+//!   oriented box's faces), and its index is below the shape, triangle or
+//!   face count;
+//! - a built polyhedron record holds rayhit's faces and bounds, bit for
+//!   bit, and a query on it is rayhit's `closest_face_hit` on the
+//!   polyhedron built (so the rebuild from the record is exact); a record
+//!   with a byte flipped is `RH_ERR_POLYHEDRON_NOT_BUILT` unless the byte
+//!   is in an unused plane slot (then the answer is unchanged); a record
+//!   changed and resealed answers as `from_planes_and_bounds` on its
+//!   contents; a zeroed record, or one never built, is
+//!   `RH_ERR_POLYHEDRON_NOT_BUILT`;
 //! - on any other status the output buffer is untouched;
 //! - `rh_any_hit` says `RH_OK` exactly when `rh_intersect` does;
+//! - `rh_family_available` holds tags 1–8 and no other;
 //! - every status returned has a name.
 //!
-//! The library never reads past the n records (AddressSanitizer), even when
-//! told the count is larger.
+//! The library never reads past the arrays (AddressSanitizer: each is
+//! placed in an allocation of exactly its size), even when told a count is
+//! larger.
 
 #![no_main]
 
 use core::ffi::CStr;
+use core::marker::PhantomData;
 use core::ptr;
 
 use libfuzzer_sys::fuzz_target;
-use rayhit::glam::Vec3;
+use rayhit::glam::{Quat, Vec3};
 use rayhit::math::Libm;
 use rayhit::{
-    normal_tolerance, Aabb, AabbError, Hit, Interval, Plane, PlaneError, Ray, RayError, Slab,
-    SlabError, Sphere, SphereError, Surface, Triangle, TriangleError,
+    normal_tolerance, Aabb, AabbError, Bounds, ConvexPolyhedron, Hit, Instance, InstanceError,
+    Interval, MeshError, OrientedBox, Plane, PlaneError, Polygon, PolygonError, PolyhedronError,
+    Ray, RayError, Slab, SlabError, Sphere, SphereError, Surface, Triangle, TriangleError,
+    TriangleMesh,
 };
 use rayhit_ffi::{
-    rh_any_hit, rh_box, rh_box_intersect, rh_family_available, rh_hit, rh_intersect, rh_plane,
-    rh_plane_intersect, rh_ray, rh_shape, rh_shape_check, rh_slab, rh_slab_intersect, rh_sphere,
-    rh_sphere_intersect, rh_status, rh_status_name, rh_triangle, rh_triangle_intersect, rh_vec3,
-    RH_FLAG_ONE_SIDED, RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE,
-    RH_SHAPE_SLAB, RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
+    rh_any_hit, rh_box, rh_box_intersect, rh_family_available, rh_hit, rh_intersect,
+    rh_mesh_intersect, rh_oriented_box, rh_oriented_box_intersect, rh_plane, rh_plane_intersect,
+    rh_polygon_intersect, rh_polyhedron, rh_polyhedron_build, rh_polyhedron_from_points,
+    rh_polyhedron_intersect, rh_quat, rh_ray, rh_shape, rh_shape_check, rh_slab, rh_slab_intersect,
+    rh_sphere, rh_sphere_intersect, rh_status, rh_status_name, rh_triangle, rh_triangle_intersect,
+    rh_vec3, RH_FAMILY_POLYGON, RH_FAMILY_POLYHEDRON, RH_FLAG_ONE_SIDED, RH_MAX_HULL_POINTS,
+    RH_MAX_MESH_VERTICES, RH_MAX_POLYGON_VERTICES, RH_MAX_POLYHEDRON_PLANES, RH_MAX_SHAPES,
+    RH_SHAPE_BOX, RH_SHAPE_ORIENTED_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SLAB,
+    RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
 };
-use rayhit_fuzz::{check_hit, is_raw_mode, position3, pow2, Bytes};
+use rayhit_fuzz::{check_hit, is_raw_mode, normalise, perpendicular_basis, position3, pow2, Bytes};
 use rayhit_reference::{
-    boxes as box_reference, plane as plane_reference, slab as slab_reference,
+    boxes as box_reference, instance as instance_reference, plane as plane_reference,
+    polygon as polygon_reference, polyhedron as polyhedron_reference, slab as slab_reference,
     sphere as sphere_reference, triangle as triangle_reference,
 };
 
@@ -86,6 +154,9 @@ const MAX_RECORDS: usize = 8;
 /// The bytes every output buffer starts as: a write shows.
 const SENTINEL: u8 = 0xA5;
 
+/// The polyhedron rayhit-ffi builds: its capacity is the record's.
+type Polyhedron = ConvexPolyhedron<RH_MAX_POLYHEDRON_PLANES>;
+
 /// Where each pointer of a call points.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Pointer {
@@ -95,7 +166,9 @@ enum Pointer {
     Misaligned(usize),
 }
 
-/// A decoded input.
+// ---- record mode: decoding --------------------------------------------------
+
+/// A decoded record-mode input.
 #[derive(Clone)]
 struct Case {
     records: Vec<rh_shape>,
@@ -147,6 +220,10 @@ fn vec3(v: [f32; 3]) -> rh_vec3 {
     rh_vec3::new(v[0], v[1], v[2])
 }
 
+fn glam3(v: rh_vec3) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
 /// The flags of a structured record: 0 three times in four, else one-sided
 /// or raw bits.
 fn flags(b: &mut Bytes) -> u32 {
@@ -155,6 +232,67 @@ fn flags(b: &mut Bytes) -> u32 {
         6 => RH_FLAG_ONE_SIDED,
         _ => b.word(),
     }
+}
+
+/// A plausible oriented box around a centre in s·[−1, 1]³, and a point to
+/// aim at (its centre or a corner).
+fn oriented_box(b: &mut Bytes, scale: f64) -> (rh_oriented_box, Vec3) {
+    let mut centre = position3(b.signed3().map(|x| x * scale));
+    // Now and then a centre beyond `MAX_COORD`, refused after every other
+    // check.
+    if b.choice(16) == 15 {
+        centre[usize::from(b.choice(3))] = 2.0 * rayhit::MAX_COORD;
+    }
+    let size = scale * pow2(-i32::from(b.choice(21)));
+    let mut half = [(); 3].map(|()| (size * b.unit()) as f32);
+    // Now and then a half extent the constructor refuses.
+    if b.choice(8) == 7 {
+        half[usize::from(b.choice(3))] = match b.choice(3) {
+            0 => 0.0,
+            1 => -half[0].max(f32::MIN_POSITIVE),
+            _ => f32::NAN,
+        };
+    }
+    let q = [(); 4].map(|()| f32::from(b.byte() as i8));
+    let length = q.iter().map(|x| x * x).sum::<f32>().sqrt();
+    let q = if b.choice(8) == 7 || length == 0.0 {
+        // Not normalised: the bytes as they are, or a unit one slightly off.
+        match b.choice(2) {
+            0 => q.map(|x| x / 127.0),
+            _ => q.map(|x| x / length * (1.0 + (b.signed() as f32) / 256.0)),
+        }
+    } else {
+        q.map(|x| x / length)
+    };
+    let rotation = rh_quat {
+        x: q[0],
+        y: q[1],
+        z: q[2],
+        w: q[3],
+    };
+    let c = Vec3::from(centre);
+    let point = if b.flag() {
+        let signs = Vec3::new(
+            if b.flag() { 1.0 } else { -1.0 },
+            if b.flag() { 1.0 } else { -1.0 },
+            if b.flag() { 1.0 } else { -1.0 },
+        );
+        let corner =
+            c + Quat::from_xyzw(q[0], q[1], q[2], q[3]).normalize() * (Vec3::from(half) * signs);
+        if corner.is_finite() {
+            corner
+        } else {
+            c
+        }
+    } else {
+        c
+    };
+    let record = rh_oriented_box {
+        centre: vec3(centre),
+        half_extents: vec3(half),
+        rotation,
+    };
+    (record, point)
 }
 
 fn decode(data: &[u8]) -> Case {
@@ -168,24 +306,26 @@ fn decode(data: &[u8]) -> Case {
     // edge with.
     let mut last_triangle: Option<[[f32; 3]; 3]> = None;
     for _ in 0..n {
-        let (record, point) = match b.choice(13) {
+        let (record, point) = match b.choice(15) {
             0 => {
                 let mut r = blank(b.word(), b.word());
                 r.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
                 (r, None)
             }
             1 => {
-                const TAGS: [u32; 8] = [
+                const TAGS: [u32; 10] = [
                     0,
                     RH_SHAPE_SPHERE,
                     RH_SHAPE_PLANE,
                     RH_SHAPE_TRIANGLE,
                     RH_SHAPE_BOX,
                     RH_SHAPE_SLAB,
-                    6,
+                    RH_SHAPE_ORIENTED_BOX,
+                    RH_FAMILY_POLYGON,
+                    RH_FAMILY_POLYHEDRON,
                     u32::MAX,
                 ];
-                let tag = TAGS[usize::from(b.choice(8))];
+                let tag = TAGS[usize::from(b.choice(10))];
                 let mut r = blank(tag, u32::from(b.choice(4)));
                 r.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
                 (r, None)
@@ -259,6 +399,12 @@ fn decode(data: &[u8]) -> Case {
                 record.flags = flags(&mut b);
                 (record, Some(p0))
             }
+            13..=14 => {
+                let (ob, point) = oriented_box(&mut b, scale);
+                let mut record = rh_shape::oriented_box(ob);
+                record.flags = flags(&mut b);
+                (record, Some(point))
+            }
             _ => {
                 let centre = b.signed3().map(|x| x * scale);
                 let size = scale * pow2(-i32::from(b.choice(21)));
@@ -289,31 +435,7 @@ fn decode(data: &[u8]) -> Case {
         points.push(point);
     }
 
-    let ray = if raw {
-        rh_ray {
-            origin: vec3(b.raw3()),
-            direction: vec3(b.raw3()),
-        }
-    } else {
-        let origin = Vec3::from(position3(b.signed3().map(|x| 2.0 * x * scale)));
-        let target = points
-            .get(usize::from(b.choice(MAX_RECORDS as u8)))
-            .copied()
-            .flatten();
-        let direction = match (b.choice(4), target) {
-            (0 | 1, Some(p)) => p + Vec3::from(b.signed3().map(|x| (x * scale) as f32)) - origin,
-            (2, _) => {
-                let mut axis = [0.0; 3];
-                axis[usize::from(b.choice(3))] = if b.flag() { 1.0 } else { -1.0 };
-                Vec3::from(axis)
-            }
-            _ => Vec3::from(b.signed3().map(|x| x as f32)),
-        };
-        rh_ray {
-            origin: vec3(origin.to_array()),
-            direction: vec3(direction.to_array()),
-        }
-    };
+    let ray = decode_ray(&mut b, raw, scale, scale, &points);
     let range = if raw {
         Interval::new(b.raw(), b.raw())
     } else {
@@ -357,6 +479,413 @@ fn decode(data: &[u8]) -> Case {
     }
 }
 
+/// The ray: raw bits in raw mode, else an origin in 2s·[−1, 1]³ aimed
+/// within `spread`·[−1, 1]³ of one of `targets` (chosen by a byte; none past
+/// the end), along an axis, or in a random direction.
+fn decode_ray(
+    b: &mut Bytes,
+    raw: bool,
+    scale: f64,
+    spread: f64,
+    targets: &[Option<Vec3>],
+) -> rh_ray {
+    if raw {
+        return rh_ray {
+            origin: vec3(b.raw3()),
+            direction: vec3(b.raw3()),
+        };
+    }
+    let origin = Vec3::from(position3(b.signed3().map(|x| 2.0 * x * scale)));
+    let target = targets
+        .get(usize::from(b.choice(MAX_RECORDS as u8)))
+        .copied()
+        .flatten();
+    let direction = match (b.choice(4), target) {
+        (0 | 1, Some(p)) => p + Vec3::from(b.signed3().map(|x| (x * spread) as f32)) - origin,
+        (2, _) => {
+            let mut axis = [0.0; 3];
+            axis[usize::from(b.choice(3))] = if b.flag() { 1.0 } else { -1.0 };
+            Vec3::from(axis)
+        }
+        _ => Vec3::from(b.signed3().map(|x| x as f32)),
+    };
+    rh_ray {
+        origin: vec3(origin.to_array()),
+        direction: vec3(direction.to_array()),
+    }
+}
+
+// ---- pointer mode: decoding -------------------------------------------------
+
+/// The array a pointer-mode call takes.
+#[derive(Clone, Debug)]
+enum Call {
+    Polygon {
+        vertices: Vec<rh_vec3>,
+        flags: u32,
+    },
+    Mesh {
+        vertices: Vec<rh_vec3>,
+        indices: Vec<u32>,
+        flags: u32,
+    },
+    Planes(Vec<rh_plane>),
+    Points(Vec<rh_vec3>),
+}
+
+/// What happens to a built polyhedron record before it is queried.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Tamper {
+    None,
+    /// Byte `offset` of the record xor `mask` (non-zero).
+    Flip {
+        offset: usize,
+        mask: u8,
+    },
+    /// Word `word` of the record set to `bits`, then the seal recomputed.
+    Reseal {
+        word: usize,
+        bits: u32,
+    },
+    /// The record zeroed.
+    Zero,
+}
+
+/// A decoded pointer-mode input.
+#[derive(Clone, Debug)]
+struct PointerCase {
+    call: Call,
+    /// The count passed with the array (vertices, planes or points).
+    count: usize,
+    /// The mesh's triangle count passed.
+    triangles: usize,
+    ray: rh_ray,
+    range: Interval,
+    tamper: Tamper,
+    /// The array (vertices, planes, points).
+    array_at: Pointer,
+    /// The mesh's indices.
+    indices_at: Pointer,
+    /// `rh_polyhedron_build`'s output and `rh_polyhedron_intersect`'s
+    /// record.
+    record_at: Pointer,
+    ray_at: Pointer,
+    out_at: Pointer,
+}
+
+/// A plausible polygon: a regular or star polygon of n vertices in a random
+/// plane, sometimes jittered, reversed or with a vertex repeated; and the
+/// points to aim at.
+fn polygon(
+    b: &mut Bytes,
+    raw: bool,
+    centre: [f64; 3],
+    radius: f64,
+    n: usize,
+) -> (Vec<rh_vec3>, Vec<Option<Vec3>>) {
+    if raw || b.choice(4) == 3 {
+        let vertices: Vec<_> = (0..n).map(|_| vec3(b.raw3())).collect();
+        let targets = vertices.iter().map(|v| Some(glam3(*v))).collect();
+        return (vertices, targets);
+    }
+    let normal = normalise(b.signed3()).unwrap_or([0.0, 0.0, 1.0]);
+    let (e1, e2) = perpendicular_basis(normal);
+    let star = b.flag();
+    let inner = 0.2 + 0.6 * b.unit();
+    let phase = b.unit() * core::f64::consts::TAU;
+    // Jitter of 2^−m of the radius, in the plane and off it.
+    let jitter = match b.choice(4) {
+        3 => radius * pow2(-i32::from(b.choice(40))),
+        _ => 0.0,
+    };
+    let mut points: Vec<[f64; 3]> = (0..n)
+        .map(|i| {
+            let angle = phase + core::f64::consts::TAU * i as f64 / n as f64;
+            let r = if star && i % 2 == 1 {
+                radius * inner
+            } else {
+                radius
+            };
+            let (c, s) = (r * angle.cos(), r * angle.sin());
+            let wobble = if jitter > 0.0 {
+                b.signed3().map(|x| x * jitter)
+            } else {
+                [0.0; 3]
+            };
+            [0, 1, 2].map(|k| centre[k] + c * e1[k] + s * e2[k] + wobble[k])
+        })
+        .collect();
+    if b.flag() {
+        points.reverse();
+    }
+    let mut vertices: Vec<[f32; 3]> = points.into_iter().map(position3).collect();
+    if n > 1 && b.choice(8) == 7 {
+        let k = usize::from(b.byte()) % (n - 1);
+        vertices[k + 1] = vertices[k];
+    }
+    let mut targets = vec![Some(Vec3::from(position3(centre)))];
+    targets.extend(vertices.iter().map(|v| Some(Vec3::from(*v))));
+    if n > 1 {
+        targets.push(Some(
+            (Vec3::from(vertices[0]) + Vec3::from(vertices[1])) * 0.5,
+        ));
+    }
+    (vertices.into_iter().map(vec3).collect(), targets)
+}
+
+/// A small mesh: vertices raw or in the cube of half-side `size` around
+/// `centre`, index triples from bytes (distinct and in range, or one time in
+/// sixteen raw); and the points to aim at.
+fn mesh(
+    b: &mut Bytes,
+    raw: bool,
+    centre: [f64; 3],
+    size: f64,
+) -> (Vec<rh_vec3>, Vec<u32>, Vec<Option<Vec3>>) {
+    let nv = usize::from(b.choice(13));
+    let nt = usize::from(b.choice(9));
+    let vertices: Vec<[f32; 3]> = if raw || b.choice(8) == 7 {
+        (0..nv).map(|_| b.raw3()).collect()
+    } else {
+        (0..nv)
+            .map(|_| {
+                let offset = b.signed3();
+                position3([0, 1, 2].map(|i| centre[i] + offset[i] * size))
+            })
+            .collect()
+    };
+    // Each triangle: three distinct indices in range, or (one time in
+    // sixteen, or without three vertices) bytes that may repeat or be out
+    // of range.
+    let mut indices = Vec::with_capacity(3 * nt);
+    for _ in 0..nt {
+        let n = nv as u32;
+        if n >= 3 && b.choice(16) != 15 {
+            let first = u32::from(b.byte()) % n;
+            let second = (first + 1 + u32::from(b.byte()) % (n - 1)) % n;
+            let third = (0..n)
+                .filter(|&i| i != first && i != second)
+                .nth(usize::from(b.byte()) % (nv - 2))
+                .expect("n - 2 candidates");
+            indices.extend([first, second, third]);
+        } else {
+            for _ in 0..3 {
+                indices.push(match b.choice(4) {
+                    0 => u32::from(b.byte()) % (n + 1),
+                    1 => n,
+                    2 => u32::MAX,
+                    _ => b.word(),
+                });
+            }
+        }
+    }
+    let vertex = |i: u32| vertices.get(i as usize).map(|v| Vec3::from(*v));
+    let mut targets = Vec::new();
+    for t in indices.chunks_exact(3) {
+        if let (Some(a), Some(c), Some(d)) = (vertex(t[0]), vertex(t[1]), vertex(t[2])) {
+            targets.push(Some((a + c + d) / 3.0));
+            targets.push(Some((a + c) * 0.5));
+            targets.push(Some(a));
+        }
+    }
+    (vertices.into_iter().map(vec3).collect(), indices, targets)
+}
+
+/// Up to 12 half-spaces: raw one time in eight, else tangent planes of the
+/// ball of `radius` around `centre`, the first four near a tetrahedron's one
+/// time in two, now and then one turned inside out; or 33 of them.
+fn planes(b: &mut Bytes, raw: bool, centre: [f64; 3], radius: f64) -> Vec<rh_plane> {
+    let n = match b.choice(16) {
+        15 => RH_MAX_POLYHEDRON_PLANES + 1,
+        k => usize::from(k % 13),
+    };
+    let tetrahedron = b.flag();
+    (0..n)
+        .map(|i| {
+            if raw || b.choice(8) == 7 {
+                let [a, bb, c] = b.raw3();
+                return rh_plane {
+                    a,
+                    b: bb,
+                    c,
+                    d: b.raw(),
+                };
+            }
+            const CORNERS: [[f64; 3]; 4] = [
+                [1.0, 1.0, 1.0],
+                [1.0, -1.0, -1.0],
+                [-1.0, 1.0, -1.0],
+                [-1.0, -1.0, 1.0],
+            ];
+            let wobble = b.signed3();
+            let n = if tetrahedron && i < 4 {
+                [0, 1, 2].map(|k| CORNERS[i][k] + 0.25 * wobble[k])
+            } else {
+                wobble
+            };
+            let n32 = n.map(|x| x as f32);
+            let n = n32.map(f64::from);
+            let length = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            let inside_out = if b.choice(16) == 15 { -1.0 } else { 1.0 };
+            let d = -(n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2]) - radius * length;
+            rh_plane {
+                a: n32[0] * inside_out,
+                b: n32[1] * inside_out,
+                c: n32[2] * inside_out,
+                d: d as f32 * inside_out,
+            }
+        })
+        .collect()
+}
+
+/// 1 to 19 points in the ball (raw one time in sixteen, a repeat of the
+/// previous one one time in sixteen, all on one plane one time in eight), or
+/// 65.
+fn points(b: &mut Bytes, raw: bool, centre: [f64; 3], radius: f64) -> Vec<rh_vec3> {
+    let n = match b.choice(16) {
+        15 => RH_MAX_HULL_POINTS + 1,
+        k => usize::from(k) + 4 * usize::from(b.choice(2)) + 1,
+    };
+    let flat = b.choice(8) == 7;
+    let mut points: Vec<rh_vec3> = Vec::with_capacity(n);
+    for _ in 0..n {
+        let p = match (raw, b.choice(16), points.last()) {
+            (true, ..) | (_, 15, _) => vec3(b.raw3()),
+            (_, 14, Some(&last)) => last,
+            _ => {
+                let mut offset = b.signed3();
+                if flat {
+                    offset[2] = 0.0;
+                }
+                vec3(position3([0, 1, 2].map(|k| centre[k] + radius * offset[k])))
+            }
+        };
+        points.push(p);
+    }
+    points
+}
+
+fn decode_pointers(data: &[u8]) -> PointerCase {
+    let mut b = Bytes::new(data);
+    let raw = is_raw_mode(b.byte());
+    let scale = b.scale();
+    let kind = b.choice(8);
+    // The ball the shapes are made in.
+    let centre = b.signed3().map(|x| x * scale);
+    let radius = scale * pow2(-i32::from(b.choice(21))) * (0.5 + 0.5 * b.unit());
+    let ball = |b: &mut Bytes| {
+        let o = b.signed3();
+        Some(Vec3::from(position3(
+            [0, 1, 2].map(|k| centre[k] + radius * o[k]),
+        )))
+    };
+    let (call, targets) = match kind {
+        0..=2 => {
+            let n = usize::from(b.choice(13));
+            let (vertices, targets) = polygon(&mut b, raw, centre, radius, n);
+            let flags = flags(&mut b);
+            (Call::Polygon { vertices, flags }, targets)
+        }
+        3..=4 => {
+            let (vertices, indices, targets) = mesh(&mut b, raw, centre, radius);
+            let flags = flags(&mut b);
+            let call = Call::Mesh {
+                vertices,
+                indices,
+                flags,
+            };
+            (call, targets)
+        }
+        5..=6 => {
+            let planes = planes(&mut b, raw, centre, radius);
+            let c = Some(Vec3::from(position3(centre)));
+            (Call::Planes(planes), vec![c, ball(&mut b)])
+        }
+        _ => {
+            let points = points(&mut b, raw, centre, radius);
+            let c = Some(Vec3::from(position3(centre)));
+            (Call::Points(points), vec![c, ball(&mut b)])
+        }
+    };
+    // Aimed within a small part of the shape's size: most rays then hit.
+    let spread = radius * pow2(-i32::from(b.choice(24)) - 2);
+    let ray = decode_ray(&mut b, raw, scale, spread, &targets);
+    let range = if raw {
+        Interval::new(b.raw(), b.raw())
+    } else {
+        b.range(scale)
+    };
+    let words = size_of::<rh_polyhedron>() / 4;
+    let tamper = match b.choice(8) {
+        5 => Tamper::Flip {
+            offset: b.word() as usize % (4 * words),
+            mask: b.byte().max(1),
+        },
+        6 => {
+            let word = b.word() as usize % words;
+            let bits = match b.choice(4) {
+                0 => b.word(),
+                // A small count, so that the record may still be used.
+                1 => u32::from(b.choice(36)),
+                _ => b.word() & 0xff,
+            };
+            Tamper::Reseal { word, bits }
+        }
+        7 => Tamper::Zero,
+        _ => Tamper::None,
+    };
+
+    let (mut count, mut triangles) = match &call {
+        Call::Polygon { vertices, .. } => (vertices.len(), 0),
+        Call::Mesh {
+            vertices, indices, ..
+        } => (vertices.len(), indices.len() / 3),
+        Call::Planes(planes) => (planes.len(), 0),
+        Call::Points(points) => (points.len(), 0),
+    };
+    let mut at = [Pointer::Valid; 5];
+    let fault = b.byte();
+    if fault.is_multiple_of(8) {
+        let bits = b.word();
+        for (k, slot) in at.iter_mut().enumerate() {
+            let field = bits >> (3 * k);
+            // Short inputs read zeros: those leave the pointers valid.
+            *slot = match field & 7 {
+                7 => Pointer::Null,
+                6 => Pointer::Misaligned((field as usize >> 3) % 3 + 1),
+                _ => Pointer::Valid,
+            };
+        }
+    }
+    if fault % 16 == 1 {
+        let beyond = |b: &mut Bytes, max: usize| match b.choice(3) {
+            0 => max + 1,
+            1 => usize::MAX,
+            _ => max + 1 + b.word() as usize,
+        };
+        match &call {
+            Call::Polygon { .. } => count = beyond(&mut b, RH_MAX_POLYGON_VERTICES),
+            Call::Mesh { .. } if b.flag() => count = beyond(&mut b, RH_MAX_MESH_VERTICES),
+            Call::Mesh { .. } => triangles = beyond(&mut b, RH_MAX_SHAPES),
+            Call::Planes(_) => count = beyond(&mut b, RH_MAX_POLYHEDRON_PLANES),
+            Call::Points(_) => count = beyond(&mut b, RH_MAX_HULL_POINTS),
+        }
+    }
+    let [array_at, indices_at, record_at, ray_at, out_at] = at;
+    PointerCase {
+        call,
+        count,
+        triangles,
+        ray,
+        range,
+        tamper,
+        array_at,
+        indices_at,
+        record_at,
+        ray_at,
+        out_at,
+    }
+}
 // ---- the oracle -------------------------------------------------------------
 
 /// The header's status for each of rayhit's ray errors.
@@ -426,6 +955,66 @@ fn slab_status(e: SlabError) -> rh_status {
     }
 }
 
+/// The header's status for each of rayhit's oriented box errors (an
+/// oriented box is an instance of the cube).
+fn oriented_box_status(e: InstanceError) -> rh_status {
+    match e {
+        InstanceError::TranslationNotFinite => RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE,
+        InstanceError::HalfExtentsInvalid => RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+        InstanceError::RotationNotUnit => RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+        InstanceError::TranslationTooFar => RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR,
+        // M's entries are products of the half extents and a rotation's:
+        // not finite only for half extents beyond f32, so a size error.
+        InstanceError::LinearNotFinite | InstanceError::ScaleOutOfRange => {
+            RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE
+        }
+        InstanceError::NotInvertible => RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE,
+        InstanceError::IllConditioned => RH_ERR_ORIENTED_BOX_ILL_CONDITIONED,
+    }
+}
+
+/// The header's status for each of rayhit's polygon errors.
+fn polygon_status(e: PolygonError) -> rh_status {
+    match e {
+        PolygonError::TooFewVertices => RH_ERR_POLYGON_TOO_FEW_VERTICES,
+        PolygonError::TooManyVertices => RH_ERR_POLYGON_TOO_MANY_VERTICES,
+        PolygonError::VertexNotFinite(_) => RH_ERR_POLYGON_VERTEX_NOT_FINITE,
+        PolygonError::VertexTooFar(_) => RH_ERR_POLYGON_VERTEX_TOO_FAR,
+        PolygonError::RepeatedVertex(_) => RH_ERR_POLYGON_REPEATED_VERTEX,
+        PolygonError::TooSmall => RH_ERR_POLYGON_TOO_SMALL,
+        PolygonError::Degenerate => RH_ERR_POLYGON_DEGENERATE,
+        PolygonError::NotPlanar(_) => RH_ERR_POLYGON_NOT_PLANAR,
+    }
+}
+
+/// The header's status for each of rayhit's polyhedron errors; bounds that
+/// `from_planes_and_bounds` refuses can only come from a record not built
+/// by the library.
+fn polyhedron_status(e: PolyhedronError) -> rh_status {
+    match e {
+        PolyhedronError::TooManyPlanes { .. } => RH_ERR_POLYHEDRON_TOO_MANY_PLANES,
+        PolyhedronError::NotFinite { .. } => RH_ERR_POLYHEDRON_NOT_FINITE,
+        PolyhedronError::NormalZero { .. } => RH_ERR_POLYHEDRON_NORMAL_ZERO,
+        PolyhedronError::NormalSkewed { .. } => RH_ERR_POLYHEDRON_NORMAL_SKEWED,
+        PolyhedronError::TooFar { .. } => RH_ERR_POLYHEDRON_TOO_FAR,
+        PolyhedronError::Unbounded => RH_ERR_POLYHEDRON_UNBOUNDED,
+        PolyhedronError::Empty => RH_ERR_POLYHEDRON_EMPTY,
+        PolyhedronError::TooFewPoints => RH_ERR_POLYHEDRON_TOO_FEW_POINTS,
+        PolyhedronError::RepeatedPoint { .. } => RH_ERR_POLYHEDRON_REPEATED_POINT,
+        PolyhedronError::Coplanar => RH_ERR_POLYHEDRON_COPLANAR,
+        PolyhedronError::BoundsInvalid => RH_ERR_POLYHEDRON_NOT_BUILT,
+    }
+}
+
+/// The header's status for each of rayhit's mesh errors: a triangle's own
+/// errors are the triangle block's.
+fn mesh_status(e: MeshError) -> rh_status {
+    match e {
+        MeshError::IndexOutOfRange { .. } => RH_ERR_MESH_INDEX_OUT_OF_RANGE,
+        MeshError::Triangle { error, .. } => triangle_status(error),
+    }
+}
+
 /// A record validated by rayhit's constructors, with the raw parameters the
 /// reference measures distances from.
 enum Valid {
@@ -434,6 +1023,8 @@ enum Valid {
     Triangle(Triangle, [[f32; 3]; 3]),
     Box(Aabb, [f32; 3], [f32; 3]),
     Slab(Slab, [f32; 3], f32, f32),
+    /// With the linear part (columns) and translation rayhit stores.
+    OrientedBox(OrientedBox, [f32; 9], [f32; 3]),
 }
 
 impl Valid {
@@ -444,6 +1035,7 @@ impl Valid {
             Valid::Triangle(t, _) => t,
             Valid::Box(b, ..) => b,
             Valid::Slab(s, ..) => s,
+            Valid::OrientedBox(o, ..) => o,
         }
     }
 
@@ -459,6 +1051,9 @@ impl Valid {
             Valid::Triangle(_, vertices) => triangle_reference::distance_to_plane(p, vertices),
             Valid::Box(_, min, max) => box_reference::distance_to_surface(p, min, max),
             Valid::Slab(_, n, lo, hi) => slab_reference::distance_to_surface(p, n, lo, hi),
+            Valid::OrientedBox(_, linear, centre) => {
+                instance_reference::box_distance_to_surface(p, linear, centre)
+            }
         }
     }
 }
@@ -542,6 +1137,23 @@ fn make_box(b: &rh_box) -> Result<Valid, rh_status> {
         .map_err(box_status)
 }
 
+/// The oriented box of a record's payload (whatever its tag).
+fn oriented_box_of(record: &rh_shape) -> rh_oriented_box {
+    // SAFETY: as in `sphere_of`.
+    unsafe { record.data.oriented_box }
+}
+
+fn make_oriented_box(o: &rh_oriented_box) -> Result<Valid, rh_status> {
+    let q = o.rotation;
+    let rotation = Quat::from_xyzw(q.x, q.y, q.z, q.w);
+    Instance::oriented_box(glam3(o.centre), glam3(o.half_extents), rotation)
+        .map(|ob| {
+            let (linear, centre) = (ob.linear().to_cols_array(), ob.translation().to_array());
+            Valid::OrientedBox(ob, linear, centre)
+        })
+        .map_err(oriented_box_status)
+}
+
 /// The verdict on one record: tag, then flags, then the constructor.
 fn validate(record: &rh_shape) -> Result<Valid, rh_status> {
     match record.tag {
@@ -553,6 +1165,8 @@ fn validate(record: &rh_shape) -> Result<Valid, rh_status> {
         RH_SHAPE_BOX => make_box(&box_of(record)),
         RH_SHAPE_SLAB if record.flags != 0 => Err(RH_ERR_BAD_FLAGS),
         RH_SHAPE_SLAB => make_slab(&slab_of(record)),
+        RH_SHAPE_ORIENTED_BOX if record.flags != 0 => Err(RH_ERR_BAD_FLAGS),
+        RH_SHAPE_ORIENTED_BOX => make_oriented_box(&oriented_box_of(record)),
         _ => Err(RH_ERR_UNKNOWN_TAG),
     }
 }
@@ -580,9 +1194,7 @@ fn range_status(range: Interval) -> Result<(), rh_status> {
 /// What the array calls must do: the first refusal, or the validated ray
 /// and shapes. `with_out` includes the output pointer's checks.
 fn array_oracle(case: &Case, with_out: bool) -> Result<(Ray, Vec<Valid>), rh_status> {
-    if !(case.shapes_at == Pointer::Null && case.count == 0) {
-        pointer_status(case.shapes_at)?;
-    }
+    array_status(case.shapes_at, case.count)?;
     pointer_status(case.ray_at)?;
     if with_out {
         pointer_status(case.out_at)?;
@@ -600,9 +1212,36 @@ fn array_oracle(case: &Case, with_out: bool) -> Result<(Ray, Vec<Valid>), rh_sta
 
 /// The range, then the ray.
 fn one_ray_oracle(case: &Case) -> Result<Ray, rh_status> {
-    range_status(case.range)?;
-    let (o, d) = (case.ray.origin, case.ray.direction);
-    Ray::new(Vec3::new(o.x, o.y, o.z), Vec3::new(d.x, d.y, d.z)).map_err(ray_status)
+    range_and_ray(case.range, &case.ray)
+}
+
+/// The range, then the ray.
+fn range_and_ray(range: Interval, ray: &rh_ray) -> Result<Ray, rh_status> {
+    range_status(range)?;
+    Ray::new(glam3(ray.origin), glam3(ray.direction)).map_err(ray_status)
+}
+
+/// The status of an array pointer, which may be NULL when empty.
+fn array_status(at: Pointer, count: usize) -> Result<(), rh_status> {
+    if at == Pointer::Null && count == 0 {
+        Ok(())
+    } else {
+        pointer_status(at)
+    }
+}
+
+/// The `rh_hit` a call must write for rayhit's `hit` of `ray` on shape
+/// (triangle, face) `index`: the point as `Hit::point` computes it.
+fn expected_hit(hit: Hit, ray: &Ray, index: usize) -> rh_hit {
+    let point = hit.point(ray);
+    rh_hit {
+        t: hit.t,
+        point: vec3(point.to_array()),
+        normal: vec3(hit.normal.to_array()),
+        error: hit.error,
+        shape: u32::try_from(index).expect("an index below the count"),
+        entering: hit.entering,
+    }
 }
 
 /// rayhit's closest hit over `shapes`, computed the plain way: every shape
@@ -647,39 +1286,48 @@ fn place<T: Copy, const N: usize>(value: &T, at: Pointer, buffer: &mut Aligned<N
     }
 }
 
-/// An output buffer full of [`SENTINEL`] bytes and the `rh_hit` pointer a
-/// call gets into it.
-struct Out {
-    buffer: Aligned<{ core::mem::size_of::<rh_hit>() + 4 }>,
+/// An output buffer of a `T` and a word of slack, full of [`SENTINEL`]
+/// bytes, and the pointer a call gets into it.
+struct Out<T> {
+    buffer: Vec<u32>,
     at: Pointer,
+    of: PhantomData<T>,
 }
 
-impl Out {
-    fn new(at: Pointer) -> Out {
+impl<T> Out<T> {
+    fn new(at: Pointer) -> Out<T> {
+        // Every output type is made of 4-byte fields.
+        assert_eq!(size_of::<T>() % 4, 0);
         Out {
-            buffer: Aligned([SENTINEL; core::mem::size_of::<rh_hit>() + 4]),
+            buffer: vec![u32::from_ne_bytes([SENTINEL; 4]); size_of::<T>() / 4 + 1],
             at,
+            of: PhantomData,
         }
     }
 
-    fn pointer(&mut self) -> *mut rh_hit {
+    fn pointer(&mut self) -> *mut T {
+        let start = self.buffer.as_mut_ptr().cast::<u8>();
         match self.at {
             Pointer::Null => ptr::null_mut(),
-            Pointer::Valid => self.buffer.0.as_mut_ptr().cast(),
-            Pointer::Misaligned(offset) => self.buffer.0[offset..].as_mut_ptr().cast(),
+            Pointer::Valid => start.cast(),
+            // Inside the buffer: `offset` < 4, the slack word.
+            Pointer::Misaligned(offset) => start.wrapping_add(offset).cast(),
         }
     }
 
     fn untouched(&self) -> bool {
-        self.buffer.0.iter().all(|&b| b == SENTINEL)
+        self.buffer
+            .iter()
+            .all(|&w| w == u32::from_ne_bytes([SENTINEL; 4]))
     }
 
-    /// The hit the call wrote (after `RH_OK`, at an aligned pointer).
-    fn hit(&self) -> rh_hit {
+    /// The value the call wrote (after `RH_OK`, at an aligned pointer).
+    fn value(&self) -> T {
         assert_eq!(self.at, Pointer::Valid, "RH_OK through a refused pointer");
         // SAFETY: the buffer is 4-byte aligned and large enough, and the
-        // library wrote a whole valid `rh_hit` there (it returned RH_OK).
-        unsafe { ptr::read(self.buffer.0.as_ptr().cast::<rh_hit>()) }
+        // library wrote a whole valid `T` there (it returned RH_OK); every
+        // output type is plain `u32`s, `f32`s and a padded `bool`.
+        unsafe { ptr::read(self.buffer.as_ptr().cast::<T>()) }
     }
 }
 
@@ -699,20 +1347,20 @@ fn bits(h: &rh_hit) -> [u32; 10] {
     ]
 }
 
-/// rayhit's `hit` on `shape`, returned through the C API as `got`: the
-/// range, finiteness, unit normal and error-bound checks of the sphere and
-/// plane targets, against the f64 reference's distance.
+/// The hit returned through the C API as `got`: the range, finiteness,
+/// unit normal and error-bound checks of the family targets, against the
+/// f64 reference's `distance` to the surface.
 fn check_invariants(
     what: &str,
     case: &dyn core::fmt::Debug,
     ray: &Ray,
     got: &rh_hit,
-    shape: &Valid,
     range: Interval,
+    distance: impl Fn([f64; 3]) -> f64,
 ) {
     let hit = Hit {
         t: got.t,
-        normal: Vec3::new(got.normal.x, got.normal.y, got.normal.z),
+        normal: glam3(got.normal),
         error: got.error,
         entering: got.entering,
     };
@@ -723,7 +1371,18 @@ fn check_invariants(
         &hit,
         range,
         normal_tolerance::<Libm>(),
-        |p| shape.distance(p),
+        distance,
+    );
+}
+
+/// The status must have a name.
+fn check_named(what: &str, status: rh_status) {
+    // SAFETY: rh_status_name returns a static NUL-terminated string.
+    let name = unsafe { CStr::from_ptr(rh_status_name(status as u32)) };
+    assert_ne!(
+        name.to_bytes(),
+        b"RH_UNKNOWN_STATUS",
+        "{what}: status {status:?} has no name"
     );
 }
 
@@ -733,17 +1392,11 @@ fn check_answer(
     what: &str,
     case: &dyn core::fmt::Debug,
     status: rh_status,
-    out: &Out,
+    out: &Out<rh_hit>,
     expected: Result<Option<rh_hit>, rh_status>,
     invariants: impl Fn(&rh_hit),
 ) {
-    // SAFETY: rh_status_name returns a static NUL-terminated string.
-    let name = unsafe { CStr::from_ptr(rh_status_name(status as u32)) };
-    assert_ne!(
-        name.to_bytes(),
-        b"RH_UNKNOWN_STATUS",
-        "{what}: status {status:?} has no name"
-    );
+    check_named(what, status);
     let want = match expected {
         Ok(Some(_)) => RH_OK,
         Ok(None) => RH_MISS,
@@ -757,7 +1410,7 @@ fn check_answer(
         );
         return;
     };
-    let hit = out.hit();
+    let hit = out.value();
     assert_eq!(
         bits(&hit),
         bits(&rust),
@@ -766,26 +1419,26 @@ fn check_answer(
     invariants(&hit);
 }
 
-/// The array as the case places it: NULL; its records in an allocation of
+/// An array as a case places it: NULL; its values in an allocation of
 /// exactly their size (so that AddressSanitizer sees any overread; a
 /// dangling pointer for none); or copied 1 to 3 bytes past a 4-byte
 /// boundary. The second value owns the memory.
-fn place_array(case: &Case) -> (*const rh_shape, Vec<u32>) {
-    let words = case.records.len() * core::mem::size_of::<rh_shape>() / 4;
-    match case.shapes_at {
+fn place_slice<T: Copy>(values: &[T], at: Pointer) -> (*const T, Vec<u32>) {
+    // Every array type is made of 4-byte fields.
+    assert_eq!(size_of::<T>() % 4, 0);
+    let words = core::mem::size_of_val(values) / 4;
+    match at {
         Pointer::Null => (ptr::null(), Vec::new()),
-        Pointer::Valid if case.records.is_empty() => {
-            (ptr::NonNull::dangling().as_ptr(), Vec::new())
-        }
+        Pointer::Valid if values.is_empty() => (ptr::NonNull::dangling().as_ptr(), Vec::new()),
         Pointer::Valid => {
             let mut exact = vec![0u32; words];
-            // SAFETY: `exact` holds exactly the records' bytes, u32-aligned
-            // like `rh_shape`, and does not overlap them.
+            // SAFETY: `exact` holds exactly the values' bytes, u32-aligned
+            // like `T`, and does not overlap them.
             unsafe {
                 ptr::copy_nonoverlapping(
-                    case.records.as_ptr(),
-                    exact.as_mut_ptr().cast::<rh_shape>(),
-                    case.records.len(),
+                    values.as_ptr(),
+                    exact.as_mut_ptr().cast::<T>(),
+                    values.len(),
                 )
             };
             (exact.as_ptr().cast(), exact)
@@ -795,19 +1448,32 @@ fn place_array(case: &Case) -> (*const rh_shape, Vec<u32>) {
             let start = slack.as_mut_ptr().cast::<u8>().wrapping_add(offset);
             // SAFETY: `offset` < 4, so the copy ends inside the one word of
             // slack; bytes need no alignment; no overlap.
-            unsafe {
-                ptr::copy_nonoverlapping(case.records.as_ptr().cast::<u8>(), start, words * 4)
-            };
+            unsafe { ptr::copy_nonoverlapping(values.as_ptr().cast::<u8>(), start, words * 4) };
             (start.cast_const().cast(), slack)
         }
     }
 }
 
-/// Every invariant of the module docs on one case.
+/// Whether the library holds `tag`'s family: every family, in this build.
+fn available(tag: u32) -> bool {
+    matches!(
+        tag,
+        RH_SHAPE_SPHERE
+            | RH_SHAPE_PLANE
+            | RH_SHAPE_TRIANGLE
+            | RH_SHAPE_BOX
+            | RH_SHAPE_SLAB
+            | RH_SHAPE_ORIENTED_BOX
+            | RH_FAMILY_POLYGON
+            | RH_FAMILY_POLYHEDRON
+    )
+}
+
+/// Every record-mode invariant of the module docs on one case.
 fn check(case: &Case) {
     let shown = case;
     let range = case.range;
-    let (shapes, _memory) = place_array(case);
+    let (shapes, _memory) = place_slice(&case.records, case.shapes_at);
     let mut ray_buffer = Aligned([0u8; core::mem::size_of::<rh_ray>() + 4]);
     let ray = place(&case.ray, case.ray_at, &mut ray_buffer);
 
@@ -815,9 +1481,7 @@ fn check(case: &Case) {
     let oracle = array_oracle(case, true);
     let answer = oracle
         .as_ref()
-        .map(|(ray, shapes)| {
-            closest(shapes, ray, range).map(|(h, i)| rh_hit::new(h, ray, i as u32))
-        })
+        .map(|(ray, shapes)| closest(shapes, ray, range).map(|(h, i)| expected_hit(h, ray, i)))
         .map_err(|e| *e);
     let mut out = Out::new(case.out_at);
     // SAFETY: each non-NULL, aligned pointer points to what the call reads
@@ -832,7 +1496,10 @@ fn check(case: &Case) {
             index < valid.len(),
             "hit index {index} beyond the count on {shown:?}"
         );
-        check_invariants("rh_intersect", &shown, ray, hit, &valid[index], range);
+        let shape = &valid[index];
+        check_invariants("rh_intersect", &shown, ray, hit, range, |p| {
+            shape.distance(p)
+        });
     });
 
     // rh_any_hit: the oracle without the output pointer, rayhit's any_hit,
@@ -845,6 +1512,7 @@ fn check(case: &Case) {
     // SAFETY: as for rh_intersect.
     let any = unsafe { rh_any_hit(shapes, case.count, ray, range.min, range.max) };
     assert_eq!(any, any_want, "rh_any_hit: wrong status on {shown:?}");
+    check_named("rh_any_hit", any);
     if case.out_at == Pointer::Valid {
         assert_eq!(
             any == RH_OK,
@@ -866,10 +1534,7 @@ fn check(case: &Case) {
         );
         assert_eq!(
             rh_family_available(record.tag),
-            matches!(
-                record.tag,
-                RH_SHAPE_SPHERE | RH_SHAPE_PLANE | RH_SHAPE_TRIANGLE | RH_SHAPE_BOX | RH_SHAPE_SLAB
-            ),
+            available(record.tag),
             "rh_family_available({})",
             record.tag
         );
@@ -907,6 +1572,15 @@ fn check(case: &Case) {
             let status =
                 unsafe { rh_slab_intersect(&slab, ray, range.min, range.max, out.pointer()) };
             ("rh_slab_intersect", status, oracle)
+        } else if record.tag == RH_SHAPE_ORIENTED_BOX {
+            // The one-shape call takes no flags: the record's are not
+            // passed.
+            let ob = oriented_box_of(record);
+            let oracle = oracle.and_then(|ray| Ok((ray, make_oriented_box(&ob)?)));
+            // SAFETY: as above.
+            let status =
+                unsafe { rh_oriented_box_intersect(&ob, ray, range.min, range.max, out.pointer()) };
+            ("rh_oriented_box_intersect", status, oracle)
         } else if record.tag == RH_SHAPE_PLANE {
             let plane = plane_of(record);
             let oracle = oracle.and_then(|ray| Ok((ray, make_plane(&plane, record.flags)?)));
@@ -935,16 +1609,365 @@ fn check(case: &Case) {
             .as_ref()
             .map(|(ray, shape)| {
                 let hit = shape.surface().closest_hit(ray, range);
-                hit.map(|h| rh_hit::new(h, ray, 0))
+                hit.map(|h| expected_hit(h, ray, 0))
             })
             .map_err(|e| *e);
         check_answer(what, &shown, status, &out, answer, |hit| {
             let (ray, shape) = oracle.as_ref().expect("RH_OK only on valid input");
-            check_invariants(what, &shown, ray, hit, shape, range);
+            check_invariants(what, &shown, ray, hit, range, |p| shape.distance(p));
         });
     }
 }
 
+// ---- pointer mode: the calls ------------------------------------------------
+
+/// The seal of a polyhedron record as `ffi/src/query.rs` computes it
+/// (FNV-1a over a version word, the count, the used planes and the bounds),
+/// so that a changed record can be resealed: a forged record, whose answer
+/// must then be `from_planes_and_bounds` on its contents.
+fn seal(record: &rh_polyhedron) -> u32 {
+    const VERSION: u32 = 0x7268_5031;
+    let planes = record
+        .planes
+        .iter()
+        .take(record.count as usize)
+        .flat_map(|p| [p.a, p.b, p.c, p.d]);
+    let b = record.bounds;
+    let bounds = [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z];
+    [VERSION, record.count]
+        .into_iter()
+        .chain(planes.chain(bounds).map(f32::to_bits))
+        .flat_map(u32::to_le_bytes)
+        .fold(0x811c_9dc5, |h, byte| {
+            (h ^ u32::from(byte)).wrapping_mul(0x0100_0193)
+        })
+}
+
+/// A record of zeros: never built.
+fn zeroed() -> rh_polyhedron {
+    rh_polyhedron {
+        count: 0,
+        seal: 0,
+        planes: [rh_plane::default(); RH_MAX_POLYHEDRON_PLANES],
+        bounds: rh_box::default(),
+    }
+}
+
+/// The record's bytes, to flip or change one.
+fn record_bytes(record: &mut rh_polyhedron) -> &mut [u8] {
+    // SAFETY: `rh_polyhedron` is `u32`s and `f32`s with no padding (544
+    // bytes, asserted by the library), for which every byte pattern is
+    // valid; the slice borrows `record` exclusively.
+    unsafe {
+        core::slice::from_raw_parts_mut(
+            (record as *mut rh_polyhedron).cast::<u8>(),
+            size_of::<rh_polyhedron>(),
+        )
+    }
+}
+
+fn plane_array(p: &rh_plane) -> [f32; 4] {
+    [p.a, p.b, p.c, p.d]
+}
+
+/// What `rh_polyhedron_intersect` rebuilds from a record with a valid
+/// seal.
+fn rebuild(record: &rh_polyhedron) -> Result<Polyhedron, rh_status> {
+    let count = record.count as usize;
+    if !(4..=RH_MAX_POLYHEDRON_PLANES).contains(&count) {
+        return Err(RH_ERR_POLYHEDRON_NOT_BUILT);
+    }
+    let planes: Vec<[f32; 4]> = record.planes[..count].iter().map(plane_array).collect();
+    let bounds = Bounds {
+        min: glam3(record.bounds.min),
+        max: glam3(record.bounds.max),
+    };
+    Polyhedron::from_planes_and_bounds(&planes, bounds).map_err(polyhedron_status)
+}
+
+/// The built record must hold rayhit's faces and bounds, bit for bit.
+fn check_record(case: &PointerCase, record: &rh_polyhedron, p: &Polyhedron) {
+    assert_eq!(record.count as usize, p.len(), "record count on {case:?}");
+    for i in 0..p.len() {
+        assert_eq!(
+            plane_array(&record.planes[i]).map(f32::to_bits),
+            p.plane(i).expect("a face below len").map(f32::to_bits),
+            "record plane {i} on {case:?}"
+        );
+    }
+    let (b, want) = (record.bounds, p.bounds());
+    assert_eq!(
+        [b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z].map(f32::to_bits),
+        [want.min.to_array(), want.max.to_array()]
+            .concat()
+            .iter()
+            .map(|x| x.to_bits())
+            .collect::<Vec<_>>()[..],
+        "record bounds on {case:?}"
+    );
+}
+
+/// Every pointer-mode invariant of the module docs on one case.
+fn check_pointers(case: &PointerCase) {
+    let range = case.range;
+    let mut ray_buffer = Aligned([0u8; size_of::<rh_ray>() + 4]);
+    let ray = place(&case.ray, case.ray_at, &mut ray_buffer);
+    // The pointers of the query calls after the array's, then the range and
+    // the ray.
+    let tail = || {
+        pointer_status(case.ray_at)?;
+        pointer_status(case.out_at)
+    };
+    let mut out = Out::new(case.out_at);
+    match &case.call {
+        Call::Polygon { vertices, flags } => {
+            let (array, _memory) = place_slice(vertices, case.array_at);
+            let corners: Vec<[f32; 3]> = vertices.iter().map(|v| [v.x, v.y, v.z]).collect();
+            let oracle = (|| {
+                array_status(case.array_at, case.count)?;
+                tail()?;
+                if case.count > RH_MAX_POLYGON_VERTICES {
+                    return Err(RH_ERR_POLYGON_TOO_MANY_VERTICES);
+                }
+                let ray = range_and_ray(range, &case.ray)?;
+                if flags & !RH_FLAG_ONE_SIDED != 0 {
+                    return Err(RH_ERR_BAD_FLAGS);
+                }
+                let points: Vec<Vec3> = vertices.iter().copied().map(glam3).collect();
+                let polygon = Polygon::new(&points).map_err(polygon_status)?;
+                let polygon = if flags & RH_FLAG_ONE_SIDED != 0 {
+                    polygon.one_sided()
+                } else {
+                    polygon
+                };
+                Ok((ray, polygon.closest_hit(&ray, range)))
+            })();
+            // SAFETY: each non-NULL, aligned pointer points to what the call
+            // reads or writes (a count beyond the array is refused before
+            // it is read).
+            let status = unsafe {
+                rh_polygon_intersect(
+                    array,
+                    case.count,
+                    *flags,
+                    ray,
+                    range.min,
+                    range.max,
+                    out.pointer(),
+                )
+            };
+            let answer = oracle.map(|(ray, hit)| hit.map(|h| expected_hit(h, &ray, 0)));
+            check_answer("rh_polygon_intersect", case, status, &out, answer, |hit| {
+                let (ray, _) = oracle.expect("RH_OK only on valid input");
+                check_invariants("rh_polygon_intersect", case, &ray, hit, range, |p| {
+                    polygon_reference::distance_to_plane(p, &corners)
+                });
+            });
+        }
+        Call::Mesh {
+            vertices,
+            indices,
+            flags,
+        } => {
+            let (array, _memory) = place_slice(vertices, case.array_at);
+            let (index_array, _index_memory) = place_slice(indices, case.indices_at);
+            let points: Vec<Vec3> = vertices.iter().copied().map(glam3).collect();
+            let triples: Vec<[u32; 3]> = indices
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]])
+                .collect();
+            let oracle = (|| {
+                array_status(case.array_at, case.count)?;
+                array_status(case.indices_at, case.triangles)?;
+                tail()?;
+                if case.count > RH_MAX_MESH_VERTICES {
+                    return Err(RH_ERR_MESH_TOO_MANY_VERTICES);
+                }
+                if case.triangles > RH_MAX_SHAPES {
+                    return Err(RH_ERR_TOO_MANY_SHAPES);
+                }
+                let ray = range_and_ray(range, &case.ray)?;
+                if flags & !RH_FLAG_ONE_SIDED != 0 {
+                    return Err(RH_ERR_BAD_FLAGS);
+                }
+                let mesh = TriangleMesh::new(&points, &triples).map_err(mesh_status)?;
+                let mesh = if flags & RH_FLAG_ONE_SIDED != 0 {
+                    mesh.one_sided()
+                } else {
+                    mesh
+                };
+                Ok((ray, mesh.closest_hit(&ray, range)))
+            })();
+            // SAFETY: as for the polygon.
+            let status = unsafe {
+                rh_mesh_intersect(
+                    array,
+                    case.count,
+                    index_array,
+                    case.triangles,
+                    *flags,
+                    ray,
+                    range.min,
+                    range.max,
+                    out.pointer(),
+                )
+            };
+            let answer =
+                oracle.map(|(ray, hit)| hit.map(|h| expected_hit(h.hit.hit, &ray, h.triangle)));
+            check_answer("rh_mesh_intersect", case, status, &out, answer, |hit| {
+                let (ray, _) = oracle.expect("RH_OK only on valid input");
+                let triangle = hit.shape as usize;
+                assert!(
+                    triangle < triples.len(),
+                    "triangle {triangle} beyond the count on {case:?}"
+                );
+                let v = triples[triangle].map(|i| {
+                    let p = points[i as usize];
+                    [p.x, p.y, p.z]
+                });
+                check_invariants("rh_mesh_intersect", case, &ray, hit, range, |p| {
+                    triangle_reference::distance_to_plane(p, v)
+                });
+            });
+        }
+        Call::Planes(_) | Call::Points(_) => check_polyhedron(case, ray, &mut out),
+    }
+}
+
+/// `rh_polyhedron_build` or `rh_polyhedron_from_points`, then
+/// `rh_polyhedron_intersect` on the record (tampered with, or not built).
+fn check_polyhedron(case: &PointerCase, ray: *const rh_ray, out: &mut Out<rh_hit>) {
+    let range = case.range;
+    let mut built = Out::<rh_polyhedron>::new(case.record_at);
+    let (what, status, made) = match &case.call {
+        Call::Planes(planes) => {
+            let (array, _memory) = place_slice(planes, case.array_at);
+            let made = (|| {
+                array_status(case.array_at, case.count)?;
+                pointer_status(case.record_at)?;
+                if case.count > RH_MAX_POLYHEDRON_PLANES {
+                    return Err(RH_ERR_POLYHEDRON_TOO_MANY_PLANES);
+                }
+                let planes: Vec<[f32; 4]> = planes.iter().map(plane_array).collect();
+                Polyhedron::from_planes(&planes).map_err(polyhedron_status)
+            })();
+            // SAFETY: as for the polygon.
+            let status = unsafe { rh_polyhedron_build(array, case.count, built.pointer()) };
+            ("rh_polyhedron_build", status, made)
+        }
+        Call::Points(points) => {
+            let (array, _memory) = place_slice(points, case.array_at);
+            let made = (|| {
+                array_status(case.array_at, case.count)?;
+                pointer_status(case.record_at)?;
+                if case.count > RH_MAX_HULL_POINTS {
+                    return Err(RH_ERR_POLYHEDRON_TOO_MANY_POINTS);
+                }
+                let points: Vec<Vec3> = points.iter().copied().map(glam3).collect();
+                Polyhedron::from_points(&points).map_err(polyhedron_status)
+            })();
+            // SAFETY: as for the polygon.
+            let status = unsafe { rh_polyhedron_from_points(array, case.count, built.pointer()) };
+            ("rh_polyhedron_from_points", status, made)
+        }
+        _ => unreachable!("only polyhedron calls"),
+    };
+    check_named(what, status);
+    assert_eq!(
+        status,
+        made.as_ref().map_or_else(|e| *e, |_| RH_OK),
+        "{what}: wrong status on {case:?}"
+    );
+    let record = match &made {
+        Ok(p) => {
+            let record = built.value();
+            check_record(case, &record, p);
+            Some(record)
+        }
+        Err(_) => {
+            assert!(
+                built.untouched(),
+                "{what}: wrote the record with status {status:?} on {case:?}"
+            );
+            None
+        }
+    };
+
+    // The record queried and what it must answer as.
+    let (record, verdict) = match (record, case.tamper, made) {
+        (Some(record), Tamper::None, Ok(p)) => (record, Ok(p)),
+        (Some(mut record), Tamper::Flip { offset, mask }, Ok(p)) => {
+            record_bytes(&mut record)[offset] ^= mask;
+            let planes = 8 + 16 * p.len()..8 + 16 * RH_MAX_POLYHEDRON_PLANES;
+            let verdict = if planes.contains(&offset) {
+                Ok(p)
+            } else {
+                Err(RH_ERR_POLYHEDRON_NOT_BUILT)
+            };
+            (record, verdict)
+        }
+        (Some(mut record), Tamper::Reseal { word, bits }, _) => {
+            record_bytes(&mut record)[4 * word..4 * word + 4].copy_from_slice(&bits.to_ne_bytes());
+            record.seal = seal(&record);
+            let verdict = rebuild(&record);
+            (record, verdict)
+        }
+        _ => (zeroed(), Err(RH_ERR_POLYHEDRON_NOT_BUILT)),
+    };
+    let mut record_buffer = Aligned([0u8; size_of::<rh_polyhedron>() + 4]);
+    let at = place(&record, case.record_at, &mut record_buffer);
+    let oracle = (|| {
+        pointer_status(case.record_at)?;
+        pointer_status(case.ray_at)?;
+        pointer_status(case.out_at)?;
+        let ray = range_and_ray(range, &case.ray)?;
+        let p = verdict?;
+        Ok((ray, p))
+    })();
+    // SAFETY: each non-NULL, aligned pointer points to what the call reads
+    // or writes.
+    let status = unsafe { rh_polyhedron_intersect(at, ray, range.min, range.max, out.pointer()) };
+    let answer = oracle
+        .as_ref()
+        .map(|(ray, p)| {
+            p.closest_face_hit(ray, range)
+                .map(|h| expected_hit(h.hit, ray, h.face))
+        })
+        .map_err(|e| *e);
+    let shown = (case, &record);
+    check_answer(
+        "rh_polyhedron_intersect",
+        &shown,
+        status,
+        out,
+        answer,
+        |hit| {
+            let (ray, p) = oracle.as_ref().expect("RH_OK only on valid input");
+            let face = hit.shape as usize;
+            let plane = p.plane(face).expect("a face below the count");
+            check_invariants("rh_polyhedron_intersect", &shown, ray, hit, range, |q| {
+                polyhedron_reference::signed_distance(q, &plane).abs()
+            });
+        },
+    );
+}
+
+/// Every input: the mode byte picks the record or the pointer calls.
+fn check_input(data: &[u8]) {
+    for tag in (0..=9).chain([u32::MAX]) {
+        assert_eq!(
+            rh_family_available(tag),
+            available(tag),
+            "rh_family_available({tag})"
+        );
+    }
+    if data.first().is_some_and(|&mode| mode >= 192) {
+        check_pointers(&decode_pointers(data));
+    } else {
+        check(&decode(data));
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
-    check(&decode(data));
+    check_input(data);
 });

@@ -14,8 +14,10 @@
 //! 3. the static libraries, release: the host's with every family and with
 //!    spheres alone, and thumbv7em-none-eabihf's;
 //! 4. the test vectors: scenes and rays with rayhit's own answers, as bits,
+//!    and tables of polygons, meshes and polyhedra for the calls by pointer,
 //!    in `target/ffi/vectors.c`;
-//! 5. the C host test (`ffi/tests/c/host_test.c`), built with gcc under
+//! 5. the C host test (`ffi/tests/c/host_test.c`, with `checks.c` and
+//!    `pointer_vectors.c`), built with gcc under
 //!    AddressSanitizer and UBSan and run against both host libraries;
 //! 6. the C firmware (`ffi/tests/c/firmware/`), built with arm-none-eabi-gcc
 //!    and newlib's semihosting, run under qemu-system-arm on mps2-an386
@@ -225,6 +227,18 @@ pub fn run(args: &[String]) -> Result {
         summary.singles,
         vectors.display()
     );
+    let p = &summary.pointer;
+    eprintln!(
+        "pointer calls: {} polygon cases ({} hits), {} mesh cases ({} hits), {} polyhedra with \
+         {} cases ({} hits)",
+        p.polygon_cases,
+        p.polygon_hits,
+        p.mesh_cases,
+        p.mesh_hits,
+        p.polyhedra,
+        p.polyhedron_cases,
+        p.polyhedron_hits
+    );
 
     step("C host test (gcc, AddressSanitizer, UBSan)");
     // RH_TEST_FAMILIES: the families each library holds, as bits 1 << tag
@@ -245,6 +259,7 @@ pub fn run(args: &[String]) -> Result {
                 .arg(paths.c_tests())
                 .arg(paths.c_tests().join("host_test.c"))
                 .arg(paths.c_tests().join("checks.c"))
+                .arg(paths.c_tests().join("pointer_vectors.c"))
                 .arg(&vectors)
                 .arg(paths.host_library(sphere_only))
                 .arg("-o")
@@ -273,6 +288,7 @@ pub fn run(args: &[String]) -> Result {
             .arg(firmware_dir.join("startup.c"))
             .arg(firmware_dir.join("main.c"))
             .arg(paths.c_tests().join("checks.c"))
+            .arg(paths.c_tests().join("pointer_vectors.c"))
             .arg(&vectors)
             .arg(paths.thumb_library())
             .args(["-Wl,--gc-sections", "-Wl,--no-warn-execstack", "-Wl,-Map"])

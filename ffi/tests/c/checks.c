@@ -21,13 +21,26 @@ _Static_assert(sizeof(rh_plane) == 16, "rh_plane is 16 bytes");
 _Static_assert(sizeof(rh_triangle) == 36, "rh_triangle is 36 bytes");
 _Static_assert(sizeof(rh_box) == 24, "rh_box is 24 bytes");
 _Static_assert(sizeof(rh_slab) == 20, "rh_slab is 20 bytes");
+_Static_assert(sizeof(rh_quat) == 16, "rh_quat is 16 bytes");
+_Static_assert(sizeof(rh_oriented_box) == 40, "rh_oriented_box is 40 bytes");
+_Static_assert(offsetof(rh_oriented_box, rotation) == 24, "rh_oriented_box.rotation at 24");
+_Static_assert(sizeof(rh_polyhedron) == 544, "rh_polyhedron is 544 bytes");
+_Static_assert(offsetof(rh_polyhedron, planes) == 8 &&
+                   offsetof(rh_polyhedron, bounds) == 8 + 16 * RH_MAX_POLYHEDRON_PLANES,
+               "rh_polyhedron: count, seal, planes, bounds");
+_Static_assert(_Alignof(rh_polyhedron) == 4, "rh_polyhedron is 4-byte aligned");
 _Static_assert(sizeof(rh_box) <= sizeof(rh_shape_data) &&
                    sizeof(rh_triangle) <= sizeof(rh_shape_data) &&
-                   sizeof(rh_slab) <= sizeof(rh_shape_data),
+                   sizeof(rh_slab) <= sizeof(rh_shape_data) &&
+                   sizeof(rh_oriented_box) <= sizeof(rh_shape_data),
                "the new families fit in the payload");
 _Static_assert(RH_SHAPE_SPHERE == 1 && RH_SHAPE_PLANE == 2 && RH_SHAPE_TRIANGLE == 3 &&
-                   RH_SHAPE_BOX == 4 && RH_SHAPE_SLAB == 5,
+                   RH_SHAPE_BOX == 4 && RH_SHAPE_SLAB == 5 && RH_SHAPE_ORIENTED_BOX == 6,
                "the tags");
+_Static_assert(RH_FAMILY_POLYGON == 7 && RH_FAMILY_POLYHEDRON == 8, "the families by pointer");
+_Static_assert(RH_MAX_POLYGON_VERTICES == 65536 && RH_MAX_MESH_VERTICES == 1048576 &&
+                   RH_MAX_POLYHEDRON_PLANES == 32 && RH_MAX_HULL_POINTS == 64,
+               "the limits of the calls by pointer");
 _Static_assert(sizeof(rh_shape_data) == 4 * RH_SHAPE_PAYLOAD_WORDS, "payload size");
 _Static_assert(sizeof(rh_shape) == 56, "rh_shape is 56 bytes");
 _Static_assert(offsetof(rh_shape, data) == 8, "payload at offset 8");
@@ -174,6 +187,19 @@ static rh_slab slab_of(float a, float b, float c, float lo, float hi)
     return s;
 }
 
+static rh_oriented_box oriented_box_of(rh_vec3 centre, rh_vec3 half_extents, float qx, float qy,
+                                       float qz, float qw)
+{
+    rh_oriented_box b;
+    b.centre = centre;
+    b.half_extents = half_extents;
+    b.rotation.x = qx;
+    b.rotation.y = qy;
+    b.rotation.z = qz;
+    b.rotation.w = qw;
+    return b;
+}
+
 /* Records as C programs write them: zero-filled, then the named member. */
 static rh_shape sphere_record(rh_sphere s)
 {
@@ -222,6 +248,15 @@ static rh_shape slab_record(rh_slab slab)
     return shape;
 }
 
+static rh_shape oriented_box_record(rh_oriented_box b)
+{
+    rh_shape shape;
+    memset(&shape, 0, sizeof shape);
+    shape.tag = RH_SHAPE_ORIENTED_BOX;
+    shape.data.oriented_box = b;
+    return shape;
+}
+
 /* The triangle (0, 0, 10) (4, 0, 10) (0, 4, 10), its normal +z. */
 static rh_triangle screen(void)
 {
@@ -239,18 +274,25 @@ static rh_shape tagged(uint32_t tag, uint32_t flags)
 
 /* ---- calls that must leave *out_hit alone unless RH_OK ------------------- */
 
-/* A hit whose bytes are all 0xA5: any write shows. */
-static rh_hit sentinel(void)
+/* Fills a hit with 0xA5 bytes: any write shows. By memset and byte by byte,
+ * not by struct assignment, which need not copy the padding after
+ * `entering`. */
+#define SENTINEL 0xA5
+
+static void fill_sentinel(rh_hit *h)
 {
-    rh_hit h;
-    memset(&h, 0xA5, sizeof h);
-    return h;
+    memset(h, SENTINEL, sizeof *h);
 }
 
 static int untouched(const rh_hit *h)
 {
-    rh_hit s = sentinel();
-    return memcmp(h, &s, sizeof s) == 0;
+    const unsigned char *b = (const unsigned char *)h;
+    for (size_t i = 0; i < sizeof *h; i++) {
+        if (b[i] != SENTINEL) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 /* rh_intersect with a sentinel output: the status, and (for any status
@@ -258,7 +300,8 @@ static int untouched(const rh_hit *h)
 static rh_status intersect(rh_tally *t, const rh_shape *shapes, size_t count, const rh_ray *ray,
                            float t_min, float t_max, rh_hit *out)
 {
-    rh_hit local = sentinel();
+    rh_hit local;
+    fill_sentinel(&local);
     rh_status s = rh_intersect(shapes, count, ray, t_min, t_max, &local);
     if (s != RH_OK) {
         CHECK(t, untouched(&local), "rh_intersect wrote *out_hit without returning RH_OK");
@@ -272,7 +315,8 @@ static rh_status intersect(rh_tally *t, const rh_shape *shapes, size_t count, co
 static rh_status sphere_intersect(rh_tally *t, const rh_sphere *sphere, const rh_ray *ray,
                                   float t_min, float t_max, rh_hit *out)
 {
-    rh_hit local = sentinel();
+    rh_hit local;
+    fill_sentinel(&local);
     rh_status s = rh_sphere_intersect(sphere, ray, t_min, t_max, &local);
     if (s != RH_OK) {
         CHECK(t, untouched(&local), "rh_sphere_intersect wrote *out_hit without RH_OK");
@@ -286,7 +330,8 @@ static rh_status sphere_intersect(rh_tally *t, const rh_sphere *sphere, const rh
 static rh_status plane_intersect(rh_tally *t, const rh_plane *plane, uint32_t flags,
                                  const rh_ray *ray, float t_min, float t_max, rh_hit *out)
 {
-    rh_hit local = sentinel();
+    rh_hit local;
+    fill_sentinel(&local);
     rh_status s = rh_plane_intersect(plane, flags, ray, t_min, t_max, &local);
     if (s != RH_OK) {
         CHECK(t, untouched(&local), "rh_plane_intersect wrote *out_hit without RH_OK");
@@ -300,7 +345,8 @@ static rh_status plane_intersect(rh_tally *t, const rh_plane *plane, uint32_t fl
 static rh_status triangle_intersect(rh_tally *t, const rh_triangle *tri, uint32_t flags,
                                     const rh_ray *ray, float t_min, float t_max, rh_hit *out)
 {
-    rh_hit local = sentinel();
+    rh_hit local;
+    fill_sentinel(&local);
     rh_status s = rh_triangle_intersect(tri, flags, ray, t_min, t_max, &local);
     if (s != RH_OK) {
         CHECK(t, untouched(&local), "rh_triangle_intersect wrote *out_hit without RH_OK");
@@ -314,7 +360,8 @@ static rh_status triangle_intersect(rh_tally *t, const rh_triangle *tri, uint32_
 static rh_status box_intersect(rh_tally *t, const rh_box *b, const rh_ray *ray, float t_min,
                                float t_max, rh_hit *out)
 {
-    rh_hit local = sentinel();
+    rh_hit local;
+    fill_sentinel(&local);
     rh_status s = rh_box_intersect(b, ray, t_min, t_max, &local);
     if (s != RH_OK) {
         CHECK(t, untouched(&local), "rh_box_intersect wrote *out_hit without RH_OK");
@@ -328,10 +375,74 @@ static rh_status box_intersect(rh_tally *t, const rh_box *b, const rh_ray *ray, 
 static rh_status slab_intersect(rh_tally *t, const rh_slab *slab, const rh_ray *ray, float t_min,
                                 float t_max, rh_hit *out)
 {
-    rh_hit local = sentinel();
+    rh_hit local;
+    fill_sentinel(&local);
     rh_status s = rh_slab_intersect(slab, ray, t_min, t_max, &local);
     if (s != RH_OK) {
         CHECK(t, untouched(&local), "rh_slab_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
+static rh_status oriented_box_intersect(rh_tally *t, const rh_oriented_box *b, const rh_ray *ray,
+                                        float t_min, float t_max, rh_hit *out)
+{
+    rh_hit local;
+    fill_sentinel(&local);
+    rh_status s = rh_oriented_box_intersect(b, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_oriented_box_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
+static rh_status polygon_intersect(rh_tally *t, const rh_vec3 *vertices, size_t count,
+                                   uint32_t flags, const rh_ray *ray, float t_min, float t_max,
+                                   rh_hit *out)
+{
+    rh_hit local;
+    fill_sentinel(&local);
+    rh_status s = rh_polygon_intersect(vertices, count, flags, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_polygon_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
+static rh_status mesh_intersect(rh_tally *t, const rh_vec3 *vertices, size_t vertex_count,
+                                const uint32_t *indices, size_t triangle_count, uint32_t flags,
+                                const rh_ray *ray, float t_min, float t_max, rh_hit *out)
+{
+    rh_hit local;
+    fill_sentinel(&local);
+    rh_status s = rh_mesh_intersect(vertices, vertex_count, indices, triangle_count, flags, ray,
+                                    t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_mesh_intersect wrote *out_hit without RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
+static rh_status polyhedron_intersect(rh_tally *t, const rh_polyhedron *p, const rh_ray *ray,
+                                      float t_min, float t_max, rh_hit *out)
+{
+    rh_hit local;
+    fill_sentinel(&local);
+    rh_status s = rh_polyhedron_intersect(p, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_polyhedron_intersect wrote *out_hit without RH_OK");
     }
     if (out) {
         *out = local;
@@ -363,6 +474,10 @@ static void every_query(rh_tally *t, const rh_shape *shape, const rh_ray *ray, f
     }
     if (shape->tag == RH_SHAPE_SLAB && shape->flags == 0) {
         STATUS(t, slab_intersect(t, &shape->data.slab, ray, t_min, t_max, NULL), want, what);
+    }
+    if (shape->tag == RH_SHAPE_ORIENTED_BOX && shape->flags == 0) {
+        STATUS(t, oriented_box_intersect(t, &shape->data.oriented_box, ray, t_min, t_max, NULL),
+               want, what);
     }
 }
 
@@ -428,6 +543,36 @@ static void check_names(rh_tally *t)
         {RH_ERR_SLAB_FACE_TOO_FAR, 115, "RH_ERR_SLAB_FACE_TOO_FAR"},
         {RH_ERR_SLAB_NORMAL_SKEWED, 116, "RH_ERR_SLAB_NORMAL_SKEWED"},
         {RH_ERR_SLAB_INVERTED, 117, "RH_ERR_SLAB_INVERTED"},
+        {RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE, 128, "RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE"},
+        {RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID, 129,
+         "RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID"},
+        {RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT, 130, "RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT"},
+        {RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR, 131, "RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR"},
+        {RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE, 132, "RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE"},
+        {RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE, 133, "RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE"},
+        {RH_ERR_ORIENTED_BOX_ILL_CONDITIONED, 134, "RH_ERR_ORIENTED_BOX_ILL_CONDITIONED"},
+        {RH_ERR_POLYGON_TOO_FEW_VERTICES, 144, "RH_ERR_POLYGON_TOO_FEW_VERTICES"},
+        {RH_ERR_POLYGON_TOO_MANY_VERTICES, 145, "RH_ERR_POLYGON_TOO_MANY_VERTICES"},
+        {RH_ERR_POLYGON_VERTEX_NOT_FINITE, 146, "RH_ERR_POLYGON_VERTEX_NOT_FINITE"},
+        {RH_ERR_POLYGON_VERTEX_TOO_FAR, 147, "RH_ERR_POLYGON_VERTEX_TOO_FAR"},
+        {RH_ERR_POLYGON_REPEATED_VERTEX, 148, "RH_ERR_POLYGON_REPEATED_VERTEX"},
+        {RH_ERR_POLYGON_TOO_SMALL, 149, "RH_ERR_POLYGON_TOO_SMALL"},
+        {RH_ERR_POLYGON_DEGENERATE, 150, "RH_ERR_POLYGON_DEGENERATE"},
+        {RH_ERR_POLYGON_NOT_PLANAR, 151, "RH_ERR_POLYGON_NOT_PLANAR"},
+        {RH_ERR_POLYHEDRON_TOO_MANY_PLANES, 160, "RH_ERR_POLYHEDRON_TOO_MANY_PLANES"},
+        {RH_ERR_POLYHEDRON_NOT_FINITE, 161, "RH_ERR_POLYHEDRON_NOT_FINITE"},
+        {RH_ERR_POLYHEDRON_NORMAL_ZERO, 162, "RH_ERR_POLYHEDRON_NORMAL_ZERO"},
+        {RH_ERR_POLYHEDRON_NORMAL_SKEWED, 163, "RH_ERR_POLYHEDRON_NORMAL_SKEWED"},
+        {RH_ERR_POLYHEDRON_TOO_FAR, 164, "RH_ERR_POLYHEDRON_TOO_FAR"},
+        {RH_ERR_POLYHEDRON_UNBOUNDED, 165, "RH_ERR_POLYHEDRON_UNBOUNDED"},
+        {RH_ERR_POLYHEDRON_EMPTY, 166, "RH_ERR_POLYHEDRON_EMPTY"},
+        {RH_ERR_POLYHEDRON_TOO_FEW_POINTS, 167, "RH_ERR_POLYHEDRON_TOO_FEW_POINTS"},
+        {RH_ERR_POLYHEDRON_REPEATED_POINT, 168, "RH_ERR_POLYHEDRON_REPEATED_POINT"},
+        {RH_ERR_POLYHEDRON_COPLANAR, 169, "RH_ERR_POLYHEDRON_COPLANAR"},
+        {RH_ERR_POLYHEDRON_TOO_MANY_POINTS, 170, "RH_ERR_POLYHEDRON_TOO_MANY_POINTS"},
+        {RH_ERR_POLYHEDRON_NOT_BUILT, 171, "RH_ERR_POLYHEDRON_NOT_BUILT"},
+        {RH_ERR_MESH_INDEX_OUT_OF_RANGE, 176, "RH_ERR_MESH_INDEX_OUT_OF_RANGE"},
+        {RH_ERR_MESH_TOO_MANY_VERTICES, 177, "RH_ERR_MESH_TOO_MANY_VERTICES"},
     };
     size_t known = 0;
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
@@ -456,8 +601,15 @@ static void check_families(rh_tally *t)
           "rh_family_available(RH_SHAPE_BOX) matches RH_TEST_FAMILIES");
     CHECK(t, rh_family_available(RH_SHAPE_SLAB) == has_family(RH_SHAPE_SLAB),
           "rh_family_available(RH_SHAPE_SLAB) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_SHAPE_ORIENTED_BOX) == has_family(RH_SHAPE_ORIENTED_BOX),
+          "rh_family_available(RH_SHAPE_ORIENTED_BOX) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_FAMILY_POLYGON) == has_family(RH_FAMILY_POLYGON),
+          "rh_family_available(RH_FAMILY_POLYGON) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_FAMILY_POLYHEDRON) == has_family(RH_FAMILY_POLYHEDRON),
+          "rh_family_available(RH_FAMILY_POLYHEDRON) matches RH_TEST_FAMILIES");
     CHECK(t, !rh_family_available(0), "rh_family_available(0)");
-    CHECK(t, !rh_family_available(6), "rh_family_available(6)");
+    CHECK(t, !rh_family_available(9), "rh_family_available(9)");
+    CHECK(t, !rh_family_available(32), "rh_family_available(32)");
     CHECK(t, !rh_family_available(UINT32_MAX), "rh_family_available(UINT32_MAX)");
 }
 
@@ -697,7 +849,8 @@ static void check_exact_answers(rh_tally *t)
  * must refuse them rather than read them.) */
 static union {
     rh_shape shapes[2];
-    unsigned char bytes[2 * sizeof(rh_shape) + 8];
+    rh_polyhedron polyhedron;
+    unsigned char bytes[sizeof(rh_polyhedron) + 8];
 } misaligned_buffer;
 
 static const void *misaligned_copy(const void *record, size_t size)
@@ -715,7 +868,8 @@ static void check_pointers(rh_tally *t)
     rh_box crate = box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f);
     rh_slab shelf = slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f);
     rh_shape shape = sphere_record(ball);
-    rh_hit h = sentinel();
+    rh_hit h;
+    fill_sentinel(&h);
     unsigned char out_bytes[sizeof(rh_hit) + 8];
     rh_hit *misaligned_out = (rh_hit *)(void *)(out_bytes + 2);
     const float inf = INFINITY;
@@ -901,6 +1055,9 @@ static void check_ranges(rh_tally *t)
                                    RH_FLAG_ONE_SIDED);
     rh_shape crate = box_record(box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f));
     rh_shape shelf = slab_record(slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f));
+    /* The crate as an oriented box, turned 90 degrees about z. */
+    rh_shape turned = oriented_box_record(oriented_box_of(
+        vec_of(0.0f, 0.0f, 5.0f), vec_of(1.0f, 1.0f, 1.0f), 0.0f, 0.0f, 0.70710678f, 0.70710678f));
     for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++) {
         rh_status want = ranges[i].want;
         every_query(t, &ball, &ray, ranges[i].t_min, ranges[i].t_max,
@@ -913,6 +1070,9 @@ static void check_ranges(rh_tally *t)
                     want == RH_OK ? in_family(RH_SHAPE_BOX, RH_OK) : want, ranges[i].what);
         every_query(t, &shelf, &ray, ranges[i].t_min, ranges[i].t_max,
                     want == RH_OK ? in_family(RH_SHAPE_SLAB, RH_OK) : want, ranges[i].what);
+        every_query(t, &turned, &ray, ranges[i].t_min, ranges[i].t_max,
+                    want == RH_OK ? in_family(RH_SHAPE_ORIENTED_BOX, RH_OK) : want,
+                    ranges[i].what);
     }
 }
 
@@ -972,6 +1132,10 @@ static void check_rays(rh_tally *t)
     rh_shape bad_box = box_record(box_of(1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f));
     rh_shape shelf = slab_record(slab_of(0.0f, 0.0f, 1.0f, 4.0f, 6.0f));
     rh_shape bad_slab = slab_record(slab_of(0.0f, 0.0f, 1.0f, 6.0f, 4.0f));
+    rh_shape turned = oriented_box_record(oriented_box_of(
+        vec_of(0.0f, 0.0f, 5.0f), vec_of(1.0f, 1.0f, 1.0f), 0.0f, 0.0f, 0.70710678f, 0.70710678f));
+    rh_shape bad_turned = oriented_box_record(oriented_box_of(
+        vec_of(0.0f, 0.0f, 5.0f), vec_of(1.0f, 1.0f, 1.0f), 0.0f, 0.0f, 0.70710678f, 0.0f));
     for (size_t i = 0; i < 13; i++) {
         rh_status want = wants[i];
         every_query(t, &ball, &rays[i], 0.0f, INFINITY,
@@ -984,12 +1148,22 @@ static void check_rays(rh_tally *t)
                     want == RH_OK ? in_family(RH_SHAPE_BOX, RH_OK) : want, whats[i]);
         every_query(t, &shelf, &rays[i], 0.0f, INFINITY,
                     want == RH_OK ? in_family(RH_SHAPE_SLAB, RH_OK) : want, whats[i]);
+        every_query(t, &turned, &rays[i], 0.0f, INFINITY,
+                    want == RH_OK ? in_family(RH_SHAPE_ORIENTED_BOX, RH_OK) : want, whats[i]);
         /* The ray is refused before the shapes. */
         if (want != RH_OK) {
             every_query(t, &bad, &rays[i], 0.0f, INFINITY, want, whats[i]);
             every_query(t, &bad_tri, &rays[i], 0.0f, INFINITY, want, whats[i]);
             every_query(t, &bad_box, &rays[i], 0.0f, INFINITY, want, whats[i]);
             every_query(t, &bad_slab, &rays[i], 0.0f, INFINITY, want, whats[i]);
+            every_query(t, &bad_turned, &rays[i], 0.0f, INFINITY, want, whats[i]);
+            /* The calls by pointer too, on a bad polygon and a bad mesh. */
+            static const rh_vec3 line[3] = {{0, 0, 1}, {1, 0, 1}, {2, 0, 1}};
+            static const uint32_t corners[3] = {0, 1, 2};
+            STATUS(t, polygon_intersect(t, line, 3, 0, &rays[i], 0.0f, INFINITY, NULL), want,
+                   whats[i]);
+            STATUS(t, mesh_intersect(t, line, 3, corners, 1, 0, &rays[i], 0.0f, INFINITY, NULL),
+                   want, whats[i]);
         }
     }
 }
@@ -1001,9 +1175,13 @@ static void check_records(rh_tally *t)
 
     /* Tags, then the family, then flags, then the parameters. */
     bad_record(t, tagged(0, 0), RH_ERR_UNKNOWN_TAG, "tag 0 (a zero-filled record)");
-    bad_record(t, tagged(6, 0), RH_ERR_UNKNOWN_TAG, "tag 6");
-    bad_record(t, tagged(RH_SHAPE_SLAB + 1, RH_FLAG_ONE_SIDED), RH_ERR_UNKNOWN_TAG,
+    /* Polygons and polyhedra are families without records. */
+    bad_record(t, tagged(RH_FAMILY_POLYGON, 0), RH_ERR_UNKNOWN_TAG, "tag 7 (RH_FAMILY_POLYGON)");
+    bad_record(t, tagged(RH_FAMILY_POLYHEDRON, 0), RH_ERR_UNKNOWN_TAG,
+               "tag 8 (RH_FAMILY_POLYHEDRON)");
+    bad_record(t, tagged(RH_SHAPE_ORIENTED_BOX + 1, RH_FLAG_ONE_SIDED), RH_ERR_UNKNOWN_TAG,
                "tag after the last family");
+    bad_record(t, tagged(9, 0), RH_ERR_UNKNOWN_TAG, "tag 9");
     bad_record(t, tagged(UINT32_MAX, 0), RH_ERR_UNKNOWN_TAG, "tag UINT32_MAX");
     bad_record(t, tagged(7, 0xFF), RH_ERR_UNKNOWN_TAG, "unknown tag before flags");
     bad_record(t, tagged(S, RH_FLAG_ONE_SIDED), in_family(S, RH_ERR_BAD_FLAGS),
@@ -1303,6 +1481,1095 @@ static void check_records(rh_tally *t)
            "rh_any_hit: box, triangle, bad sphere");
 }
 
+/* ---- oriented boxes ------------------------------------------------------- */
+
+static void check_oriented_boxes(rh_tally *t)
+{
+    const uint32_t O = RH_SHAPE_ORIENTED_BOX;
+    rh_status ok = in_family(O, RH_OK), miss = in_family(O, RH_MISS);
+    rh_hit h, hb;
+
+    /* Unturned, the box (-1, -1, 4)-(1, 1, 6): with the identity transform
+     * the arithmetic is exact, so t and the normal are the box's, bit for
+     * bit. */
+    rh_oriented_box cube = oriented_box_of(vec_of(0.0f, 0.0f, 5.0f), vec_of(1.0f, 1.0f, 1.0f),
+                                           0.0f, 0.0f, 0.0f, 1.0f);
+    rh_box crate = box_of(-1.0f, -1.0f, 4.0f, 1.0f, 1.0f, 6.0f);
+    rh_ray ahead = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 2.0f);
+    rh_ray in_box = ray_of(0.0f, 0.0f, 5.0f, 1.0f, 0.0f, 0.0f);
+    STATUS(t, oriented_box_intersect(t, &cube, &ahead, 0.0f, INFINITY, &h), ok,
+           "unturned oriented box ahead");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == -1.0f && h.entering && h.shape == 0,
+              "unturned oriented box ahead: t = 4, normal -z, entering");
+        CHECK(t, isfinite(h.error) && h.error >= 0.0f, "unturned oriented box: error finite");
+        if (has_family(RH_SHAPE_BOX)) {
+            STATUS(t, box_intersect(t, &crate, &ahead, 0.0f, INFINITY, &hb), RH_OK, "the box");
+            CHECK(t, to_bits(h.t) == to_bits(hb.t) && to_bits(h.normal.x) == to_bits(hb.normal.x) &&
+                         to_bits(h.normal.y) == to_bits(hb.normal.y) &&
+                         to_bits(h.normal.z) == to_bits(hb.normal.z) && h.entering == hb.entering,
+                  "unturned oriented box: the box's t and normal");
+        }
+    }
+    STATUS(t, oriented_box_intersect(t, &cube, &in_box, 0.0f, INFINITY, &h), ok,
+           "unturned oriented box from inside");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 1.0f && h.normal.x == 1.0f && h.normal.y == 0.0f &&
+                     h.normal.z == 0.0f && !h.entering,
+              "oriented box from inside: t = 1, normal +x, leaving");
+        if (has_family(RH_SHAPE_BOX)) {
+            STATUS(t, box_intersect(t, &crate, &in_box, 0.0f, INFINITY, &hb), RH_OK,
+                   "the box from inside");
+            CHECK(t, to_bits(h.t) == to_bits(hb.t) && to_bits(h.normal.x) == to_bits(hb.normal.x),
+                  "oriented box from inside: the box's t and normal");
+        }
+    }
+    STATUS(t, oriented_box_intersect(t, &cube, &ahead, 0.0f, 4.0f, NULL), miss,
+           "oriented box, range (0, 4) open");
+    rh_ray off = ray_of(1.5f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, oriented_box_intersect(t, &cube, &off, 0.0f, INFINITY, NULL), miss,
+           "beside the oriented box");
+    rh_shape record = oriented_box_record(cube);
+    STATUS(t, intersect(t, &record, 1, &ahead, 0.0f, INFINITY, &h), ok, "oriented box record");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.shape == 0, "oriented box record: t = 4");
+    }
+    STATUS(t, rh_any_hit(&record, 1, &off, 0.0f, INFINITY), miss, "beside: any hit");
+
+    /* A 4 x 1 x 1 box turned 90 degrees about z: its long axis along y.
+     * (0, 0, sqrt(1/2), sqrt(1/2)) in f32 gives |q|^2 = 1 - 2^-24 and,
+     * normalised in the products, exactly the matrix ((0, -1, 0), (1, 0, 0),
+     * (0, 0, 1)); so these answers are exact. */
+    const float s = 0.70710678f;
+    rh_oriented_box beam = oriented_box_of(vec_of(0.0f, 0.0f, 0.0f), vec_of(2.0f, 0.5f, 0.5f),
+                                           0.0f, 0.0f, s, s);
+    rh_ray along_x = ray_of(-10.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f);
+    rh_ray along_y = ray_of(0.0f, -10.0f, 0.0f, 0.0f, 1.0f, 0.0f);
+    rh_ray out_y = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f);
+    STATUS(t, oriented_box_intersect(t, &beam, &along_x, 0.0f, INFINITY, &h), ok,
+           "turned box across");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 9.5f && h.normal.x == -1.0f && h.normal.y == 0.0f &&
+                     h.normal.z == 0.0f && h.entering,
+              "turned box across: t = 9.5, normal -x");
+    }
+    STATUS(t, oriented_box_intersect(t, &beam, &along_y, 0.0f, INFINITY, &h), ok,
+           "turned box along its long axis");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 8.0f && h.normal.x == 0.0f && h.normal.y == -1.0f &&
+                     h.normal.z == 0.0f && h.entering,
+              "turned box along its long axis: t = 8, normal -y");
+    }
+    STATUS(t, oriented_box_intersect(t, &beam, &out_y, 0.0f, INFINITY, &h), ok,
+           "turned box from its centre");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 2.0f && h.normal.y == 1.0f && !h.entering,
+              "turned box from its centre: t = 2, normal +y, leaving");
+    }
+    /* Unturned, the same box is long along x. */
+    rh_oriented_box bar = beam;
+    bar.rotation.z = 0.0f;
+    bar.rotation.w = 1.0f;
+    STATUS(t, oriented_box_intersect(t, &bar, &along_x, 0.0f, INFINITY, &h), ok,
+           "unturned beam along x");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 8.0f && h.normal.x == -1.0f && h.entering, "unturned beam: t = 8");
+    }
+
+    /* Flags: none taken, checked before the parameters. */
+    record.flags = RH_FLAG_ONE_SIDED;
+    bad_record(t, record, in_family(O, RH_ERR_BAD_FLAGS), "one-sided oriented box");
+    record.flags = 0x80000000u;
+    bad_record(t, record, in_family(O, RH_ERR_BAD_FLAGS), "oriented box flag 31");
+    record = oriented_box_record(oriented_box_of(vec_of(NAN, 0.0f, 0.0f), vec_of(0, 0, 0), 0.0f,
+                                                 0.0f, 0.0f, 0.0f));
+    record.flags = 2;
+    bad_record(t, record, in_family(O, RH_ERR_BAD_FLAGS), "oriented box flags before centre");
+
+    /* Every status, in rayhit's order: centre finite, half extents, the
+     * rotation, then Instance::new's centre range, size (2^32, and the
+     * inverse's), invertibility and conditioning. */
+    const float big = 8589934592.0f;  /* 2^33, past MAX_SCALE */
+    const float scale = 4294967296.0f; /* 2^32, MAX_SCALE */
+    static const struct {
+        float c[3], e[3], q[4];
+        rh_status want;
+        const char *what;
+    } boxes[] = {
+        {{NAN, 0, 0}, {1, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE, "centre NaN"},
+        {{0, INFINITY, 0}, {1, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE,
+         "centre y inf"},
+        {{NAN, 0, 0}, {0, 1, 1}, {0, 0, 0, 0}, RH_ERR_ORIENTED_BOX_CENTRE_NOT_FINITE,
+         "centre before half extents"},
+        {{0, 0, 0}, {0, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID, "half x 0"},
+        {{0, 0, 0}, {1, -1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+         "half y -1"},
+        {{0, 0, 0}, {1, 1, -0.0f}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+         "half z -0"},
+        {{0, 0, 0}, {NAN, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+         "half NaN"},
+        {{0, 0, 0}, {1, INFINITY, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+         "half inf"},
+        {{PAST_MAX_COORD, 0, 0}, {0, 1, 1}, {0, 0, 0, 0}, RH_ERR_ORIENTED_BOX_HALF_EXTENTS_INVALID,
+         "half extents before rotation and centre range"},
+        {{0, 0, 0}, {1, 1, 1}, {0, 0, 0, 0}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT, "q zero"},
+        {{0, 0, 0}, {1, 1, 1}, {0, 0, 0, 1.001f}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+         "|q|^2 = 1.002"},
+        {{0, 0, 0}, {1, 1, 1}, {0, 0, 0, 0.999f}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+         "|q|^2 = 0.998"},
+        {{0, 0, 0}, {1, 1, 1}, {0, 0, 1, 1}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+         "|q|^2 = 2"},
+        {{0, 0, 0}, {1, 1, 1}, {NAN, 0, 0, 1}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT, "q NaN"},
+        {{0, 0, 0}, {1, 1, 1}, {0, INFINITY, 0, 1}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+         "q inf"},
+        {{0, 0, 0}, {1, 1, 1}, {3e38f, 3e38f, 0, 0}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+         "|q|^2 overflows"},
+        {{PAST_MAX_COORD, 0, 0}, {1, 1, 1}, {0, 0, 0, 2}, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT,
+         "rotation before centre range"},
+        {{PAST_MAX_COORD, 0, 0}, {1, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR,
+         "centre x 2^41"},
+        {{0, 0, -PAST_MAX_COORD}, {1, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR,
+         "centre z -2^41"},
+        {{0, PAST_MAX_COORD, 0}, {big, big, big}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_CENTRE_TOO_FAR,
+         "centre range before size"},
+        {{0, 0, 0}, {big, big, big}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE,
+         "half extents 2^33"},
+        {{0, 0, 0}, {big, 1, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE,
+         "size before conditioning"},
+        {{0, 0, 0}, {1e-10f, 1e-10f, 1e-10f}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_SIZE_OUT_OF_RANGE,
+         "half extents 1e-10: the inverse past 2^32"},
+        {{0, 0, 0}, {1, 1e-30f, 1e-30f}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_NOT_INVERTIBLE,
+         "determinant underflows"},
+        {{0, 0, 0}, {1, 1e-6f, 1}, {0, 0, 0, 1}, RH_ERR_ORIENTED_BOX_ILL_CONDITIONED,
+         "sides 1 : 1e6"},
+        {{0, 0, 0}, {1e5f, 1, 1}, {0, 0.38268343f, 0, 0.92387953f},
+         RH_ERR_ORIENTED_BOX_ILL_CONDITIONED, "sides 1e5 : 1, turned"},
+        {{MAX_COORD, 0, -MAX_COORD}, {1, 1, 1}, {0, 0, 0, 1}, RH_OK, "centre 2^40"},
+        {{0, 0, 0}, {1, 1, 1}, {0, 0, 0, 1.0004f}, RH_OK, "|q|^2 = 1.0008, within 2^-10"},
+        {{0, 0, 0}, {1, 1, 1}, {0, 0, 0, -1}, RH_OK, "q = -1"},
+        {{0, 0, 0}, {scale, scale, scale}, {0, 0, 0, 1}, RH_OK, "half extents 2^32"},
+        {{0, 0, 0}, {1000, 1, 1}, {0, 0, 0.38268343f, 0.92387953f}, RH_OK, "sides 1000 : 1"},
+    };
+    for (size_t i = 0; i < sizeof boxes / sizeof boxes[0]; i++) {
+        rh_shape shape = oriented_box_record(oriented_box_of(
+            vec_of(boxes[i].c[0], boxes[i].c[1], boxes[i].c[2]),
+            vec_of(boxes[i].e[0], boxes[i].e[1], boxes[i].e[2]), boxes[i].q[0], boxes[i].q[1],
+            boxes[i].q[2], boxes[i].q[3]));
+        rh_status want = in_family(O, boxes[i].want);
+        if (want == RH_OK) {
+            STATUS(t, rh_shape_check(&shape), RH_OK, boxes[i].what);
+        } else {
+            bad_record(t, shape, want, boxes[i].what);
+        }
+    }
+
+    /* Only the member is read: the payload's last two words may hold
+     * anything. */
+    rh_shape garbage;
+    memset(&garbage, 0xFF, sizeof garbage);
+    garbage.tag = RH_SHAPE_ORIENTED_BOX;
+    garbage.flags = 0;
+    garbage.data.oriented_box = cube;
+    STATUS(t, rh_shape_check(&garbage), ok, "oriented box in a record of 0xFF bytes");
+    STATUS(t, intersect(t, &garbage, 1, &ahead, 0.0f, INFINITY, &h), ok,
+           "oriented box in a record of 0xFF bytes, queried");
+
+    /* A bad oriented box after the hit, and rh_any_hit past its hit. */
+    rh_shape scene[3];
+    scene[0] = sphere_record(sphere_of(0.0f, 0.0f, 10.0f, 2.0f));
+    scene[1] = oriented_box_record(cube);
+    scene[2] = oriented_box_record(oriented_box_of(vec_of(0.0f, 0.0f, 100.0f),
+                                                   vec_of(1.0f, 1.0f, 1.0f), 0.0f, 0.0f, 0.0f,
+                                                   0.5f));
+    rh_status first = has_family(RH_SHAPE_SPHERE)
+                          ? in_family(O, RH_ERR_ORIENTED_BOX_ROTATION_NOT_UNIT)
+                          : RH_ERR_NOT_COMPILED_IN;
+    STATUS(t, intersect(t, scene, 3, &ahead, 0.0f, INFINITY, NULL), first,
+           "bad oriented box after the hit");
+    STATUS(t, rh_any_hit(scene, 3, &ahead, 0.0f, INFINITY), first,
+           "rh_any_hit: bad oriented box after a hit");
+    scene[2] = sphere_record(sphere_of(0.0f, 0.0f, 20.0f, 1.0f));
+    rh_status both = !has_family(RH_SHAPE_SPHERE) ? RH_ERR_NOT_COMPILED_IN : ok;
+    STATUS(t, intersect(t, scene, 3, &ahead, 0.0f, INFINITY, &h), both,
+           "sphere, oriented box, sphere");
+    if (both == RH_OK) {
+        CHECK(t, h.t == 4.0f && h.shape == 1, "sphere, oriented box, sphere: the box, t = 4");
+    }
+
+    /* The range and the ray before the box; pointers before all. */
+    every_query(t, &scene[1], &ahead, NAN, 1.0f, RH_ERR_RANGE_NAN, "oriented box, range NaN");
+    every_query(t, &scene[1], &ahead, 5.0f, 5.0f, RH_ERR_RANGE_EMPTY, "oriented box, range empty");
+    rh_ray far_ray = ray_of(PAST_MAX_COORD, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    every_query(t, &scene[1], &far_ray, 0.0f, INFINITY, RH_ERR_RAY_ORIGIN_TOO_FAR,
+                "oriented box, origin 2^41");
+    rh_ray nan_ray = ray_of(0.0f, 0.0f, 0.0f, NAN, 0.0f, 1.0f);
+    every_query(t, &scene[1], &nan_ray, 0.0f, INFINITY, RH_ERR_RAY_DIRECTION_NOT_FINITE,
+                "oriented box, direction NaN");
+    unsigned char out_bytes[sizeof(rh_hit) + 8];
+    rh_hit *misaligned_out = (rh_hit *)(void *)(out_bytes + 2);
+    fill_sentinel(&h);
+    STATUS(t, oriented_box_intersect(t, NULL, &ahead, 0.0f, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "rh_oriented_box_intersect(oriented_box NULL)");
+    STATUS(t, oriented_box_intersect(t, &cube, NULL, 0.0f, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "rh_oriented_box_intersect(ray NULL)");
+    STATUS(t, rh_oriented_box_intersect(&cube, &ahead, 0.0f, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "rh_oriented_box_intersect(out_hit NULL)");
+    STATUS(t,
+           oriented_box_intersect(t, misaligned_copy(&cube, sizeof cube), &ahead, 0.0f, INFINITY,
+                                  NULL),
+           RH_ERR_MISALIGNED, "rh_oriented_box_intersect(oriented_box misaligned)");
+    STATUS(t,
+           oriented_box_intersect(t, &cube, misaligned_copy(&ahead, sizeof ahead), 0.0f, INFINITY,
+                                  NULL),
+           RH_ERR_MISALIGNED, "rh_oriented_box_intersect(ray misaligned)");
+    STATUS(t, rh_oriented_box_intersect(&cube, &ahead, 0.0f, INFINITY, misaligned_out),
+           RH_ERR_MISALIGNED, "rh_oriented_box_intersect(out_hit misaligned)");
+    STATUS(t,
+           oriented_box_intersect(t, misaligned_copy(&cube, sizeof cube), NULL, 0.0f, INFINITY,
+                                  NULL),
+           RH_ERR_MISALIGNED, "oriented box misaligned before ray NULL");
+    STATUS(t, rh_oriented_box_intersect(&cube, &ahead, NAN, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "oriented box: out_hit NULL before the range");
+    rh_oriented_box bad_box = cube;
+    bad_box.half_extents.x = 0.0f;
+    STATUS(t, rh_oriented_box_intersect(&bad_box, NULL, 0.0f, INFINITY, &h), RH_ERR_NULL_POINTER,
+           "oriented box: ray NULL before the box");
+    CHECK(t, untouched(&h), "oriented box: no write after RH_ERR_NULL_POINTER");
+}
+
+/* ---- polygons -------------------------------------------------------------- */
+
+/* The square (0, 0)-(4, 4) at z = 10, wound counter-clockwise seen from +z
+ * (its normal +z) and clockwise (its normal -z). */
+static const rh_vec3 square_ccw[4] = {{0, 0, 10}, {4, 0, 10}, {4, 4, 10}, {0, 4, 10}};
+static const rh_vec3 square_cw[4] = {{0, 0, 10}, {0, 4, 10}, {4, 4, 10}, {4, 0, 10}};
+/* An L: the square without its quarter (2, 2)-(4, 4). */
+static const rh_vec3 ell[6] = {{0, 0, 10}, {4, 0, 10}, {4, 2, 10},
+                               {2, 2, 10}, {2, 4, 10}, {0, 4, 10}};
+/* Two quads sharing the edge x = 2. */
+static const rh_vec3 quad_a[4] = {{0, 0, 10}, {2, 0, 10}, {2, 2, 10}, {0, 2, 10}};
+static const rh_vec3 quad_b[4] = {{2, 0, 10}, {4, 0, 10}, {4, 2, 10}, {2, 2, 10}};
+
+static void check_polygons(rh_tally *t)
+{
+    const uint32_t G = RH_FAMILY_POLYGON;
+    rh_status ok = in_family(G, RH_OK), miss = in_family(G, RH_MISS);
+    rh_hit h;
+    rh_ray below = ray_of(1.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    rh_ray above = ray_of(1.0f, 1.0f, 20.0f, 0.0f, 0.0f, -1.0f);
+
+    /* The normal is the winding's, whichever side the ray comes from. */
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 0, &below, 0.0f, INFINITY, &h), ok,
+           "square from below");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == 1.0f && !h.entering && h.shape == 0,
+              "square from below: t = 10, normal +z, leaving");
+        CHECK(t, h.point.x == 1.0f && h.point.y == 1.0f && h.point.z == 10.0f,
+              "square from below: point (1, 1, 10)");
+        CHECK(t, isfinite(h.error) && h.error >= 0.0f, "square: error finite");
+    }
+    STATUS(t, polygon_intersect(t, square_cw, 4, 0, &below, 0.0f, INFINITY, &h), ok,
+           "clockwise square from below");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == -1.0f && h.entering,
+              "clockwise square from below: t = 10, normal -z, entering");
+    }
+    /* One-sided: only crossings against the normal. */
+    STATUS(t, polygon_intersect(t, square_ccw, 4, RH_FLAG_ONE_SIDED, &below, 0.0f, INFINITY, NULL),
+           miss, "one-sided square from behind: culled");
+    STATUS(t, polygon_intersect(t, square_ccw, 4, RH_FLAG_ONE_SIDED, &above, 0.0f, INFINITY, &h),
+           ok, "one-sided square from the front");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.normal.z == 1.0f && h.entering,
+              "one-sided square from the front: t = 10, entering");
+    }
+    STATUS(t, polygon_intersect(t, square_cw, 4, RH_FLAG_ONE_SIDED, &above, 0.0f, INFINITY, NULL),
+           miss, "one-sided clockwise square from above: culled");
+    STATUS(t, polygon_intersect(t, square_cw, 4, RH_FLAG_ONE_SIDED, &below, 0.0f, INFINITY, &h), ok,
+           "one-sided clockwise square from below");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.normal.z == -1.0f && h.entering,
+              "one-sided clockwise square from below: t = 10, normal -z");
+    }
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 0, &below, 0.0f, 10.0f, NULL), miss,
+           "square, range (0, 10) open");
+    rh_ray beside = ray_of(5.0f, 5.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 0, &beside, 0.0f, INFINITY, NULL), miss,
+           "beside the square");
+    rh_ray parallel = ray_of(-1.0f, 1.0f, 10.0f, 1.0f, 0.0f, 0.0f);
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 0, &parallel, 0.0f, INFINITY, NULL), miss,
+           "in the square's plane");
+
+    /* Concave: the notch misses, the arms hit. */
+    rh_ray notch = ray_of(3.0f, 3.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, polygon_intersect(t, ell, 6, 0, &notch, 0.0f, INFINITY, NULL), miss,
+           "the L's notch");
+    static const float arms[3][2] = {{1.0f, 3.0f}, {3.0f, 1.0f}, {1.0f, 1.0f}};
+    for (size_t i = 0; i < 3; i++) {
+        rh_ray r = ray_of(arms[i][0], arms[i][1], 0.0f, 0.0f, 0.0f, 1.0f);
+        STATUS(t, polygon_intersect(t, ell, 6, 0, &r, 0.0f, INFINITY, &h), ok, "the L's arm");
+        if (ok == RH_OK) {
+            CHECK(t, h.t == 10.0f && h.normal.z == 1.0f, "the L's arm: t = 10, normal +z");
+        }
+    }
+
+    /* Watertight: a ray through the shared edge hits exactly one quad (and
+     * the other misses, not refuses). */
+    if (has_family(G)) {
+        /* Inside the union: its ends (2, 0) and (2, 2) are on its boundary,
+         * where a ray may miss both. */
+        static const float edge[4][2] = {
+            {2.0f, 0.5f}, {2.0f, 1.0f}, {2.0f, 1.5f}, {2.0f, 0.0625f}};
+        for (size_t i = 0; i < 4; i++) {
+            rh_ray r = ray_of(edge[i][0], edge[i][1], 0.0f, 0.0f, 0.0f, 1.0f);
+            rh_status a = polygon_intersect(t, quad_a, 4, 0, &r, 0.0f, INFINITY, NULL);
+            rh_status b = polygon_intersect(t, quad_b, 4, 0, &r, 0.0f, INFINITY, NULL);
+            CHECK(t, (a == RH_OK && b == RH_MISS) || (a == RH_MISS && b == RH_OK),
+                  "a ray through the quads' shared edge hits exactly one");
+        }
+    }
+
+    /* Every status, in rayhit's order. */
+    static const struct {
+        rh_vec3 v[5];
+        size_t count;
+        rh_status want;
+        const char *what;
+    } polygons[] = {
+        {{{0, 0, 0}, {1, 0, 0}}, 2, RH_ERR_POLYGON_TOO_FEW_VERTICES, "two vertices"},
+        {{{0, 0, 0}}, 0, RH_ERR_POLYGON_TOO_FEW_VERTICES, "no vertices"},
+        {{{NAN, 0, 0}, {1, 0, 0}}, 2, RH_ERR_POLYGON_TOO_FEW_VERTICES,
+         "too few before not finite"},
+        {{{NAN, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 3, RH_ERR_POLYGON_VERTEX_NOT_FINITE, "v0 x NaN"},
+        {{{0, 0, 0}, {1, INFINITY, 0}, {0, 1, 0}}, 3, RH_ERR_POLYGON_VERTEX_NOT_FINITE,
+         "v1 y inf"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 1, -INFINITY}}, 4,
+         RH_ERR_POLYGON_VERTEX_NOT_FINITE, "v3 z -inf"},
+        {{{0, 0, 0}, {NAN, 0, 0}, {PAST_MAX_COORD, 0, 0}}, 3, RH_ERR_POLYGON_VERTEX_NOT_FINITE,
+         "v1 NaN before v2 too far"},
+        /* Every vertex is checked for finiteness before any for range. */
+        {{{0, 0, PAST_MAX_COORD}, {NAN, 0, 0}, {0, 1, 0}}, 3, RH_ERR_POLYGON_VERTEX_NOT_FINITE,
+         "v1 NaN before v0 too far"},
+        {{{0, 0, PAST_MAX_COORD}, {1, 0, 0}, {0, 1, 0}}, 3, RH_ERR_POLYGON_VERTEX_TOO_FAR,
+         "v0 z 2^41"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, -PAST_MAX_COORD, 0}}, 3, RH_ERR_POLYGON_VERTEX_TOO_FAR,
+         "v2 y -2^41"},
+        {{{0, 0, 0}, {0, 0, 0}, {PAST_MAX_COORD, 0, 0}}, 3, RH_ERR_POLYGON_VERTEX_TOO_FAR,
+         "too far before repeated"},
+        {{{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 4, RH_ERR_POLYGON_REPEATED_VERTEX,
+         "v0 = v1"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}}, 4, RH_ERR_POLYGON_REPEATED_VERTEX,
+         "last = first"},
+        {{{-0.0f, 0, 0}, {0, 0, 0}, {1, 1, 0}}, 3, RH_ERR_POLYGON_REPEATED_VERTEX, "-0 = 0"},
+        {{{0, 0, 0}, {1e-30f, 1e-30f, 0}, {1e-30f, 1e-30f, 0}}, 3,
+         RH_ERR_POLYGON_REPEATED_VERTEX, "repeated before too small"},
+        {{{0, 0, 0}, {1.0f / PAST_MAX_COORD, 0, 0}, {0, 1.0f / PAST_MAX_COORD, 0}}, 3,
+         RH_ERR_POLYGON_TOO_SMALL, "extent 2^-41"},
+        {{{0, 0, 0}, {1e-30f, 0, 0}, {2e-30f, 0, 0}}, 3, RH_ERR_POLYGON_TOO_SMALL,
+         "too small before degenerate"},
+        {{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, 3, RH_ERR_POLYGON_DEGENERATE, "collinear"},
+        {{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}, 4, RH_ERR_POLYGON_DEGENERATE,
+         "four collinear"},
+        {{{0, 0, 0}, {2, 2, 0}, {2, 0, 0}, {0, 2, 0}}, 4, RH_ERR_POLYGON_DEGENERATE,
+         "a bow tie: zero area"},
+        {{{0, 0, 10}, {4, 0, 10}, {4, 4, 11}, {0, 4, 10}}, 4, RH_ERR_POLYGON_NOT_PLANAR,
+         "a vertex 1 off the plane"},
+        {{{0, 0, 0}, {4, 0, 0}, {4, 4, 0.01f}, {0, 4, 0}}, 4, RH_ERR_POLYGON_NOT_PLANAR,
+         "a vertex 1/400 of the extent off the plane"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 3, RH_OK, "a triangle"},
+        {{{0, 0, 0}, {1.0f / MAX_COORD, 0, 0}, {0, 1.0f / MAX_COORD, 0}}, 3, RH_OK,
+         "extent 2^-40"},
+        {{{-MAX_COORD, 0, 0}, {MAX_COORD, 0, 0}, {0, MAX_COORD, MAX_COORD}}, 3, RH_OK,
+         "vertices at 2^40"},
+        {{{0, 0, 0}, {1, 0, 0}, {0.5f, 1e-3f, 0}}, 3, RH_OK, "thin, not degenerate"},
+    };
+    rh_ray ray = ray_of(0.25f, 0.25f, -5.0f, 0.0f, 0.0f, 1.0f);
+    rh_ray zero = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
+    for (size_t i = 0; i < sizeof polygons / sizeof polygons[0]; i++) {
+        const rh_vec3 *v = polygons[i].v;
+        size_t n = polygons[i].count;
+        rh_status want = in_family(G, polygons[i].want);
+        for (uint32_t flags = 0; flags <= RH_FLAG_ONE_SIDED; flags++) {
+            rh_status got = polygon_intersect(t, v, n, flags, &ray, 0.0f, INFINITY, NULL);
+            if (want == RH_OK) {
+                CHECK(t, got == RH_OK || got == RH_MISS, polygons[i].what);
+                continue;
+            }
+            STATUS(t, got, want, polygons[i].what);
+            /* The range and the ray are refused before the vertices, and
+             * the flags too. */
+            STATUS(t, polygon_intersect(t, v, n, flags, &ray, NAN, INFINITY, NULL),
+                   RH_ERR_RANGE_NAN, polygons[i].what);
+            STATUS(t, polygon_intersect(t, v, n, flags, &zero, 0.0f, INFINITY, NULL),
+                   RH_ERR_RAY_DIRECTION_ZERO, polygons[i].what);
+            STATUS(t, polygon_intersect(t, v, n, flags | 2, &ray, 0.0f, INFINITY, NULL),
+                   in_family(G, RH_ERR_BAD_FLAGS), polygons[i].what);
+        }
+    }
+
+    /* Flags: 0 and RH_FLAG_ONE_SIDED only; after the range and the ray. */
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 2, &below, 0.0f, INFINITY, NULL),
+           in_family(G, RH_ERR_BAD_FLAGS), "polygon flag 2");
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 0x80000000u, &below, 0.0f, INFINITY, NULL),
+           in_family(G, RH_ERR_BAD_FLAGS), "polygon flag 31");
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 2, &below, 1.0f, 1.0f, NULL),
+           RH_ERR_RANGE_EMPTY, "polygon: range before flags");
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 2, &zero, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_DIRECTION_ZERO, "polygon: ray before flags");
+
+    /* The count is checked before any vertex is read, so these calls are
+     * safe with a 4-vertex array only because they are refused first (a
+     * library that read past it would show under AddressSanitizer). */
+    STATUS(t,
+           polygon_intersect(t, square_ccw, (size_t)RH_MAX_POLYGON_VERTICES + 1, 0, &below, 0.0f,
+                             INFINITY, NULL),
+           RH_ERR_POLYGON_TOO_MANY_VERTICES, "RH_MAX_POLYGON_VERTICES + 1 vertices");
+    STATUS(t, polygon_intersect(t, square_ccw, SIZE_MAX, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_POLYGON_TOO_MANY_VERTICES, "SIZE_MAX vertices");
+    STATUS(t,
+           polygon_intersect(t, square_ccw, (size_t)RH_MAX_POLYGON_VERTICES + 1, 2, &zero, NAN,
+                             INFINITY, NULL),
+           RH_ERR_POLYGON_TOO_MANY_VERTICES, "polygon: count before range, ray and flags");
+
+    /* Pointers: in parameter order, each NULL then misaligned, before the
+     * count; NULL vertices are allowed only with count 0, which is then
+     * too few (after the range and the ray). */
+    unsigned char out_bytes[sizeof(rh_hit) + 8];
+    rh_hit *misaligned_out = (rh_hit *)(void *)(out_bytes + 2);
+    fill_sentinel(&h);
+    STATUS(t, polygon_intersect(t, NULL, 3, 0, &below, 0.0f, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "rh_polygon_intersect(vertices NULL, count 3)");
+    STATUS(t, polygon_intersect(t, NULL, SIZE_MAX, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "vertices NULL before the count");
+    STATUS(t, polygon_intersect(t, square_ccw, 4, 0, NULL, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_polygon_intersect(ray NULL)");
+    STATUS(t, rh_polygon_intersect(square_ccw, 4, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_polygon_intersect(out_hit NULL)");
+    STATUS(t, polygon_intersect(t, NULL, 0, 0, &below, 0.0f, INFINITY, NULL),
+           in_family(G, RH_ERR_POLYGON_TOO_FEW_VERTICES), "vertices NULL, count 0");
+    STATUS(t, polygon_intersect(t, NULL, 0, 0, &below, NAN, INFINITY, NULL), RH_ERR_RANGE_NAN,
+           "vertices NULL, count 0: the range first");
+    STATUS(t, polygon_intersect(t, NULL, 0, 0, &zero, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_DIRECTION_ZERO, "vertices NULL, count 0: the ray first");
+    STATUS(t, polygon_intersect(t, NULL, 0, 2, &below, 0.0f, INFINITY, NULL),
+           in_family(G, RH_ERR_BAD_FLAGS), "vertices NULL, count 0: the flags first");
+    STATUS(t,
+           polygon_intersect(t, misaligned_copy(square_ccw, sizeof square_ccw), 4, 0, &below, 0.0f,
+                             INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_polygon_intersect(vertices misaligned)");
+    STATUS(t,
+           polygon_intersect(t, misaligned_copy(square_ccw, sizeof square_ccw), 0, 0, &below, 0.0f,
+                             INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_polygon_intersect(vertices misaligned, count 0)");
+    STATUS(t,
+           polygon_intersect(t, square_ccw, 4, 0, misaligned_copy(&below, sizeof below), 0.0f,
+                             INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_polygon_intersect(ray misaligned)");
+    STATUS(t, rh_polygon_intersect(square_ccw, 4, 0, &below, 0.0f, INFINITY, misaligned_out),
+           RH_ERR_MISALIGNED, "rh_polygon_intersect(out_hit misaligned)");
+    STATUS(t,
+           polygon_intersect(t, misaligned_copy(square_ccw, sizeof square_ccw), 4, 0, NULL, 0.0f,
+                             INFINITY, NULL),
+           RH_ERR_MISALIGNED, "vertices misaligned before ray NULL");
+    STATUS(t, rh_polygon_intersect(square_ccw, 4, 0, NULL, 0.0f, INFINITY, misaligned_out),
+           RH_ERR_NULL_POINTER, "polygon: ray NULL before out_hit misaligned");
+    STATUS(t, rh_polygon_intersect(square_ccw, SIZE_MAX, 0, &below, NAN, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "polygon: out_hit NULL before the count and the range");
+    STATUS(t, rh_polygon_intersect(square_ccw, 4, 0, NULL, 0.0f, INFINITY, &h),
+           RH_ERR_NULL_POINTER, "polygon: ray NULL");
+    CHECK(t, untouched(&h), "polygon: no write after RH_ERR_NULL_POINTER");
+}
+
+/* ---- meshes ----------------------------------------------------------------- */
+
+/* The square (0, 0)-(4, 4) at z = 10 as two triangles, counter-clockwise
+ * seen from +z, sharing the diagonal (0, 0)-(4, 4): triangle 0 below it
+ * (x > y), triangle 1 above. */
+static const uint32_t square_indices[6] = {0, 1, 2, 0, 2, 3};
+/* Vertices for bad triangles: 0-2 collinear, 3 NaN, 4 too far, 5 off the
+ * line, 6 and 7 within 1e-30 of 0. */
+static const rh_vec3 odd_vertices[8] = {
+    {0, 0, 0},   {1, 0, 0}, {2, 0, 0},     {NAN, 0, 0}, {0, 0, PAST_MAX_COORD},
+    {0, 1, 0},   {1e-30f, 0, 0}, {0, 1e-30f, 0}};
+
+static void check_meshes(rh_tally *t)
+{
+    const uint32_t T = RH_SHAPE_TRIANGLE;
+    rh_status ok = in_family(T, RH_OK), miss = in_family(T, RH_MISS);
+    rh_hit h;
+    rh_ray below = ray_of(3.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+
+    STATUS(t, mesh_intersect(t, square_ccw, 4, square_indices, 2, 0, &below, 0.0f, INFINITY, &h),
+           ok, "mesh: under triangle 0");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.normal.x == 0.0f && h.normal.y == 0.0f &&
+                     h.normal.z == 1.0f && !h.entering && h.shape == 0,
+              "mesh: triangle 0, t = 10, normal +z, leaving");
+        CHECK(t, h.point.x == 3.0f && h.point.y == 1.0f && h.point.z == 10.0f,
+              "mesh: point (3, 1, 10)");
+    }
+    rh_ray upper = ray_of(1.0f, 3.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, mesh_intersect(t, square_ccw, 4, square_indices, 2, 0, &upper, 0.0f, INFINITY, &h),
+           ok, "mesh: under triangle 1");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.shape == 1, "mesh: triangle 1, t = 10");
+    }
+    /* The same answer as the triangle record. */
+    if (ok == RH_OK) {
+        rh_triangle tri1 = triangle_of(square_ccw[0], square_ccw[2], square_ccw[3]);
+        rh_hit ht;
+        STATUS(t, triangle_intersect(t, &tri1, 0, &upper, 0.0f, INFINITY, &ht), RH_OK,
+               "triangle 1 as a record");
+        CHECK(t, memcmp(&h.t, &ht.t, sizeof h.t) == 0 &&
+                     memcmp(&h.normal, &ht.normal, sizeof h.normal) == 0 &&
+                     memcmp(&h.error, &ht.error, sizeof h.error) == 0,
+              "mesh triangle 1: the record's t, normal and error");
+    }
+    rh_ray above = ray_of(1.0f, 3.0f, 20.0f, 0.0f, 0.0f, -1.0f);
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, square_indices, 2, RH_FLAG_ONE_SIDED, &upper, 0.0f,
+                          INFINITY, NULL),
+           miss, "one-sided mesh from behind: culled");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, square_indices, 2, RH_FLAG_ONE_SIDED, &above, 0.0f,
+                          INFINITY, &h),
+           ok, "one-sided mesh from the front");
+    if (ok == RH_OK) {
+        CHECK(t, h.t == 10.0f && h.entering && h.shape == 1, "one-sided mesh: t = 10, entering");
+    }
+    rh_ray beside = ray_of(5.0f, 5.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, mesh_intersect(t, square_ccw, 4, square_indices, 2, 0, &beside, 0.0f, INFINITY, NULL),
+           miss, "beside the mesh");
+    STATUS(t, mesh_intersect(t, square_ccw, 4, square_indices, 2, 0, &below, 0.0f, 10.0f, NULL),
+           miss, "mesh, range (0, 10) open");
+
+    /* Watertight: through the shared diagonal, the mesh hits once and
+     * exactly one of its triangles on its own does. */
+    if (has_family(T)) {
+        static const float diagonal[4][2] = {{2.0f, 2.0f}, {1.0f, 1.0f}, {3.0f, 3.0f},
+                                             {0.25f, 0.25f}};
+        for (size_t i = 0; i < 4; i++) {
+            rh_ray r = ray_of(diagonal[i][0], diagonal[i][1], 0.0f, 0.0f, 0.0f, 1.0f);
+            rh_status a = mesh_intersect(t, square_ccw, 4, square_indices, 1, 0, &r, 0.0f,
+                                         INFINITY, NULL);
+            rh_status b = mesh_intersect(t, square_ccw, 4, square_indices + 3, 1, 0, &r, 0.0f,
+                                         INFINITY, NULL);
+            CHECK(t, (a == RH_OK && b == RH_MISS) || (a == RH_MISS && b == RH_OK),
+                  "a ray through the mesh's diagonal hits exactly one triangle");
+            STATUS(t,
+                   mesh_intersect(t, square_ccw, 4, square_indices, 2, 0, &r, 0.0f, INFINITY, &h),
+                   RH_OK, "the mesh through its diagonal");
+            CHECK(t, h.t == 10.0f && h.shape == (a == RH_OK ? 0u : 1u),
+                  "the mesh through its diagonal: t = 10, the triangle that hits alone");
+        }
+    }
+
+    /* Empty meshes miss, with or without pointers; a vertex array with no
+     * triangles too. */
+    STATUS(t, mesh_intersect(t, NULL, 0, NULL, 0, 0, &below, 0.0f, INFINITY, NULL), miss,
+           "mesh of nothing, NULL arrays");
+    STATUS(t, mesh_intersect(t, square_ccw, 4, NULL, 0, 0, &below, 0.0f, INFINITY, NULL), miss,
+           "mesh of no triangles");
+    STATUS(t, mesh_intersect(t, NULL, 0, square_indices, 1, 0, &below, 0.0f, INFINITY, NULL),
+           in_family(T, RH_ERR_MESH_INDEX_OUT_OF_RANGE), "a triangle over no vertices");
+
+    /* Each triangle in order: its indices, then its vertices' errors. */
+    static const struct {
+        uint32_t idx[6];
+        size_t triangles;
+        rh_status want;
+        const char *what;
+    } meshes[] = {
+        {{0, 1, 8}, 1, RH_ERR_MESH_INDEX_OUT_OF_RANGE, "index 8 of 8 vertices"},
+        {{UINT32_MAX, 1, 5}, 1, RH_ERR_MESH_INDEX_OUT_OF_RANGE, "index UINT32_MAX"},
+        {{0, 0, 1}, 1, RH_ERR_TRIANGLE_REPEATED_VERTEX, "an index repeated"},
+        {{0, 1, 2}, 1, RH_ERR_TRIANGLE_COLLINEAR, "collinear"},
+        {{0, 6, 7}, 1, RH_ERR_TRIANGLE_TOO_SMALL, "edges 1e-30"},
+        {{0, 1, 3}, 1, RH_ERR_TRIANGLE_VERTEX_NOT_FINITE, "a NaN vertex"},
+        {{4, 1, 5}, 1, RH_ERR_TRIANGLE_VERTEX_TOO_FAR, "a vertex at 2^41"},
+        {{4, 3, 5}, 1, RH_ERR_TRIANGLE_VERTEX_TOO_FAR, "v0 too far before v1 NaN"},
+        {{0, 0, 9}, 1, RH_ERR_MESH_INDEX_OUT_OF_RANGE, "indices before vertices"},
+        {{0, 1, 2, 0, 1, 9}, 2, RH_ERR_TRIANGLE_COLLINEAR, "triangle 0 before triangle 1"},
+        {{0, 1, 5, 0, 1, 9}, 2, RH_ERR_MESH_INDEX_OUT_OF_RANGE, "a bad index in triangle 1"},
+        {{0, 1, 5, 3, 1, 5}, 2, RH_ERR_TRIANGLE_VERTEX_NOT_FINITE, "a NaN in triangle 1"},
+        {{0, 1, 5, 1, 2, 5}, 2, RH_OK, "unused NaN and far vertices are not read"},
+    };
+    rh_ray ray = ray_of(0.25f, 0.25f, -5.0f, 0.0f, 0.0f, 1.0f);
+    rh_ray zero = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
+    for (size_t i = 0; i < sizeof meshes / sizeof meshes[0]; i++) {
+        const uint32_t *idx = meshes[i].idx;
+        size_t n = meshes[i].triangles;
+        rh_status want = in_family(T, meshes[i].want);
+        for (uint32_t flags = 0; flags <= RH_FLAG_ONE_SIDED; flags++) {
+            rh_status got = mesh_intersect(t, odd_vertices, 8, idx, n, flags, &ray, 0.0f, INFINITY,
+                                           &h);
+            if (want == RH_OK) {
+                /* From behind the winding: one-sided culls it. */
+                STATUS(t, got, flags ? RH_MISS : RH_OK, meshes[i].what);
+                CHECK(t, flags || (h.t == 5.0f && h.shape == 0), meshes[i].what);
+                continue;
+            }
+            STATUS(t, got, want, meshes[i].what);
+            STATUS(t, mesh_intersect(t, odd_vertices, 8, idx, n, flags, &ray, NAN, 1.0f, NULL),
+                   RH_ERR_RANGE_NAN, meshes[i].what);
+            STATUS(t, mesh_intersect(t, odd_vertices, 8, idx, n, flags, &zero, 0.0f, 1.0f, NULL),
+                   RH_ERR_RAY_DIRECTION_ZERO, meshes[i].what);
+            STATUS(t, mesh_intersect(t, odd_vertices, 8, idx, n, flags | 4, &ray, 0.0f, 1.0f, NULL),
+                   in_family(T, RH_ERR_BAD_FLAGS), meshes[i].what);
+        }
+    }
+    STATUS(t, mesh_intersect(t, square_ccw, 4, square_indices, 2, 2, &below, 0.0f, INFINITY, NULL),
+           in_family(T, RH_ERR_BAD_FLAGS), "mesh flag 2");
+
+    /* The counts are checked before either array is read, so a 4-vertex,
+     * 2-triangle mesh is safe here only because it is refused first. */
+    STATUS(t,
+           mesh_intersect(t, square_ccw, RH_MAX_MESH_VERTICES + 1, square_indices, 2, 0, &below,
+                          0.0f, INFINITY, NULL),
+           RH_ERR_MESH_TOO_MANY_VERTICES, "RH_MAX_MESH_VERTICES + 1 vertices");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, SIZE_MAX, square_indices, 2, 0, &below, 0.0f, INFINITY,
+                          NULL),
+           RH_ERR_MESH_TOO_MANY_VERTICES, "SIZE_MAX vertices");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, square_indices, RH_MAX_SHAPES + 1, 0, &below, 0.0f,
+                          INFINITY, NULL),
+           RH_ERR_TOO_MANY_SHAPES, "RH_MAX_SHAPES + 1 triangles");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, square_indices, SIZE_MAX, 0, &below, 0.0f, INFINITY,
+                          NULL),
+           RH_ERR_TOO_MANY_SHAPES, "SIZE_MAX triangles");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, RH_MAX_MESH_VERTICES + 1, square_indices,
+                          RH_MAX_SHAPES + 1, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_MESH_TOO_MANY_VERTICES, "vertex count before triangle count");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, square_indices, RH_MAX_SHAPES + 1, 2, &zero, NAN,
+                          INFINITY, NULL),
+           RH_ERR_TOO_MANY_SHAPES, "triangle count before range, ray and flags");
+
+    /* Pointers in parameter order, each NULL then misaligned, before the
+     * counts. */
+    unsigned char out_bytes[sizeof(rh_hit) + 8];
+    rh_hit *misaligned_out = (rh_hit *)(void *)(out_bytes + 2);
+    fill_sentinel(&h);
+    STATUS(t, mesh_intersect(t, NULL, 4, square_indices, 2, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_mesh_intersect(vertices NULL, count 4)");
+    STATUS(t, mesh_intersect(t, square_ccw, 4, NULL, 2, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_mesh_intersect(indices NULL, 2 triangles)");
+    STATUS(t, mesh_intersect(t, square_ccw, 4, square_indices, 2, 0, NULL, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_mesh_intersect(ray NULL)");
+    STATUS(t, rh_mesh_intersect(square_ccw, 4, square_indices, 2, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_mesh_intersect(out_hit NULL)");
+    STATUS(t,
+           mesh_intersect(t, misaligned_copy(square_ccw, sizeof square_ccw), 4, square_indices, 2,
+                          0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_mesh_intersect(vertices misaligned)");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, misaligned_copy(square_indices, sizeof square_indices),
+                          2, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_mesh_intersect(indices misaligned)");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, misaligned_copy(square_indices, sizeof square_indices),
+                          0, 0, &below, 0.0f, INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_mesh_intersect(indices misaligned, no triangles)");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, square_indices, 2, 0,
+                          misaligned_copy(&below, sizeof below), 0.0f, INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_mesh_intersect(ray misaligned)");
+    STATUS(t,
+           rh_mesh_intersect(square_ccw, 4, square_indices, 2, 0, &below, 0.0f, INFINITY,
+                             misaligned_out),
+           RH_ERR_MISALIGNED, "rh_mesh_intersect(out_hit misaligned)");
+    STATUS(t,
+           mesh_intersect(t, misaligned_copy(square_ccw, sizeof square_ccw), 4, NULL, 2, 0, &below,
+                          0.0f, INFINITY, NULL),
+           RH_ERR_MISALIGNED, "vertices misaligned before indices NULL");
+    STATUS(t,
+           mesh_intersect(t, square_ccw, 4, misaligned_copy(square_indices, sizeof square_indices),
+                          2, 0, NULL, 0.0f, INFINITY, NULL),
+           RH_ERR_MISALIGNED, "indices misaligned before ray NULL");
+    STATUS(t,
+           rh_mesh_intersect(square_ccw, SIZE_MAX, square_indices, SIZE_MAX, 0, &below, NAN,
+                             INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "mesh: out_hit NULL before the counts and the range");
+    STATUS(t, rh_mesh_intersect(square_ccw, 4, square_indices, 2, 0, NULL, 0.0f, INFINITY, &h),
+           RH_ERR_NULL_POINTER, "mesh: ray NULL");
+    CHECK(t, untouched(&h), "mesh: no write after RH_ERR_NULL_POINTER");
+}
+
+/* ---- polyhedra -------------------------------------------------------------- */
+
+/* The box -1 <= x, y <= 1, 4 <= z <= 6 as six half-spaces (face i is plane
+ * i: -x, +x, -y, +y, -z, +z) and as its eight corners. */
+static const rh_plane crate_planes[6] = {{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1},
+                                         {0, 1, 0, -1},  {0, 0, -1, 4}, {0, 0, 1, -6}};
+static const rh_vec3 crate_corners[8] = {{-1, -1, 4}, {1, -1, 4}, {-1, 1, 4}, {1, 1, 4},
+                                         {-1, -1, 6}, {1, -1, 6}, {-1, 1, 6}, {1, 1, 6}};
+
+/* At most two polyhedra, static (544 bytes each; the firmware's stack is
+ * small): one built, one to copy, change or fill with a pattern. */
+static rh_polyhedron built_crate, scratch;
+
+/* The bytes of the pattern that a refused build must leave alone. */
+#define PATTERN 0x5A
+
+static void fill_pattern(rh_polyhedron *p)
+{
+    memset(p, PATTERN, sizeof *p);
+}
+
+static int pattern_kept(const rh_polyhedron *p)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    for (size_t i = 0; i < sizeof *p; i++) {
+        if (b[i] != PATTERN) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* 32 points on each of two circles: a prism of 34 faces, two more than
+ * RH_MAX_POLYHEDRON_PLANES. */
+static rh_vec3 prism[2 * 32];
+
+static void check_polyhedron_queries(rh_tally *t, const rh_polyhedron *p, int from_points,
+                                     const char *what)
+{
+    rh_status ok = in_family(RH_FAMILY_POLYHEDRON, RH_OK);
+    rh_status miss = in_family(RH_FAMILY_POLYHEDRON, RH_MISS);
+    rh_hit h;
+    char detail[96];
+    /* Axis rays: the face entered, or left from inside, exactly; built from
+     * planes, the face index is the plane's; from points, the face's plane
+     * (a power-of-two multiple of the unit one) is the one hit. */
+    static const struct {
+        float ray[6];
+        float t, normal[3];
+        int entering;
+        uint32_t face;
+    } axes[] = {
+        {{0, 0, 0, 0, 0, 2}, 4, {0, 0, -1}, 1, 4},
+        {{0, 5, 5, 0, -1, 0}, 4, {0, 1, 0}, 1, 3},
+        {{-3, 0.5f, 4.5f, 1, 0, 0}, 2, {-1, 0, 0}, 1, 0},
+        {{0, 0, 5, 1, 0, 0}, 1, {1, 0, 0}, 0, 1},
+        {{0.5f, 0.5f, 5, 0, -3, 0}, 1.5f, {0, -1, 0}, 0, 2},
+        {{0, 0, 5, 0, 0, 1}, 1, {0, 0, 1}, 0, 5},
+    };
+    for (size_t i = 0; i < sizeof axes / sizeof axes[0]; i++) {
+        const float *r = axes[i].ray;
+        rh_ray ray = ray_of(r[0], r[1], r[2], r[3], r[4], r[5]);
+        snprintf(detail, sizeof detail, "%s, axis ray %lu", what, (unsigned long)i);
+        STATUS(t, polyhedron_intersect(t, p, &ray, 0.0f, INFINITY, &h), ok, detail);
+        if (ok != RH_OK) {
+            continue;
+        }
+        CHECK(t, h.t == axes[i].t && h.normal.x == axes[i].normal[0] &&
+                     h.normal.y == axes[i].normal[1] && h.normal.z == axes[i].normal[2] &&
+                     h.entering == (axes[i].entering != 0),
+              detail);
+        CHECK(t, isfinite(h.error) && h.error >= 0.0f, detail);
+        if (!from_points) {
+            CHECK(t, h.shape == axes[i].face, detail);
+        } else if (h.shape < p->count) {
+            const rh_plane *f = &p->planes[h.shape];
+            const float *n = axes[i].normal;
+            float k = fabsf(f->a) + fabsf(f->b) + fabsf(f->c);
+            CHECK(t, f->a == k * n[0] && f->b == k * n[1] && f->c == k * n[2] && k > 0.0f,
+                  detail);
+        } else {
+            CHECK(t, 0, detail);
+        }
+    }
+    rh_ray beside = ray_of(1.5f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, polyhedron_intersect(t, p, &beside, 0.0f, INFINITY, NULL), miss, what);
+    rh_ray away = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, -1.0f);
+    STATUS(t, polyhedron_intersect(t, p, &away, 0.0f, INFINITY, NULL), miss, what);
+    rh_ray ahead = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f);
+    STATUS(t, polyhedron_intersect(t, p, &ahead, 0.0f, 4.0f, NULL), miss, what);
+    STATUS(t, polyhedron_intersect(t, p, &ahead, NAN, 4.0f, NULL), RH_ERR_RANGE_NAN, what);
+    rh_ray zero = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
+    STATUS(t, polyhedron_intersect(t, p, &zero, 0.0f, 4.0f, NULL), RH_ERR_RAY_DIRECTION_ZERO, what);
+}
+
+static void check_polyhedra(rh_tally *t)
+{
+    const uint32_t F = RH_FAMILY_POLYHEDRON;
+    rh_status ok = in_family(F, RH_OK);
+    rh_hit h, h2;
+    rh_ray ahead = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 2.0f);
+    rh_ray zero = ray_of(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f);
+
+    /* From planes: unit normals and exact offsets are kept as given. */
+    memset(&built_crate, 0, sizeof built_crate);
+    STATUS(t, rh_polyhedron_build(crate_planes, 6, &built_crate), ok, "build the crate");
+    if (ok == RH_OK) {
+        CHECK(t, built_crate.count == 6, "the crate: 6 planes");
+        CHECK(t, memcmp(built_crate.planes, crate_planes, sizeof crate_planes) == 0,
+              "the crate: its planes as given");
+        CHECK(t, built_crate.bounds.min.x <= -1.0f && built_crate.bounds.max.z >= 6.0f,
+              "the crate: its bounds around its corners");
+        check_polyhedron_queries(t, &built_crate, 0, "the crate from planes");
+        /* A copy is the same polyhedron, bit for bit. */
+        memcpy(&scratch, &built_crate, sizeof scratch);
+        STATUS(t, polyhedron_intersect(t, &built_crate, &ahead, 0.0f, INFINITY, &h), RH_OK,
+               "the crate");
+        STATUS(t, polyhedron_intersect(t, &scratch, &ahead, 0.0f, INFINITY, &h2), RH_OK,
+               "a copy of the crate");
+        CHECK(t, memcmp(&h, &h2, offsetof(rh_hit, entering)) == 0 && h.entering == h2.entering,
+              "a copy of the crate answers the same bits");
+    }
+
+    /* From points: the same box (the faces' order is the hull's). */
+    fill_pattern(&scratch);
+    STATUS(t, rh_polyhedron_from_points(crate_corners, 8, &scratch), ok, "the crate's corners");
+    if (ok == RH_OK) {
+        CHECK(t, scratch.count == 6, "the crate's corners: 6 faces");
+        check_polyhedron_queries(t, &scratch, 1, "the crate from corners");
+    }
+
+    /* Not built: zero-filled, or changed in any word the seal covers. */
+    memset(&scratch, 0, sizeof scratch);
+    STATUS(t, polyhedron_intersect(t, &scratch, &ahead, 0.0f, INFINITY, NULL),
+           in_family(F, RH_ERR_POLYHEDRON_NOT_BUILT), "a zero-filled polyhedron");
+    STATUS(t, polyhedron_intersect(t, &scratch, &ahead, NAN, INFINITY, NULL), RH_ERR_RANGE_NAN,
+           "a zero-filled polyhedron: the range first");
+    STATUS(t, polyhedron_intersect(t, &scratch, &zero, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_DIRECTION_ZERO, "a zero-filled polyhedron: the ray first");
+    fill_pattern(&scratch);
+    STATUS(t, polyhedron_intersect(t, &scratch, &ahead, 0.0f, INFINITY, NULL),
+           in_family(F, RH_ERR_POLYHEDRON_NOT_BUILT), "a polyhedron of 0x5A bytes");
+    if (ok == RH_OK) {
+        static const struct {
+            size_t offset;
+            const char *what;
+        } changes[] = {
+            {offsetof(rh_polyhedron, planes[0].a), "plane 0's a changed"},
+            {offsetof(rh_polyhedron, planes[4].d), "plane 4's d changed"},
+            {offsetof(rh_polyhedron, planes[5].c), "the last plane's c changed"},
+            {offsetof(rh_polyhedron, bounds.min.x), "the bounds changed"},
+            {offsetof(rh_polyhedron, bounds.max.z), "the bounds' last word changed"},
+            {offsetof(rh_polyhedron, seal), "the seal changed"},
+        };
+        for (size_t i = 0; i < sizeof changes / sizeof changes[0]; i++) {
+            memcpy(&scratch, &built_crate, sizeof scratch);
+            unsigned char *b = (unsigned char *)&scratch + changes[i].offset;
+            b[0] ^= 1; /* the lowest bit of the word */
+            STATUS(t, polyhedron_intersect(t, &scratch, &ahead, 0.0f, INFINITY, NULL),
+                   RH_ERR_POLYHEDRON_NOT_BUILT, changes[i].what);
+        }
+        static const uint32_t counts[] = {0, 3, 5, 7, RH_MAX_POLYHEDRON_PLANES,
+                                          RH_MAX_POLYHEDRON_PLANES + 1, UINT32_MAX};
+        for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++) {
+            memcpy(&scratch, &built_crate, sizeof scratch);
+            scratch.count = counts[i];
+            STATUS(t, polyhedron_intersect(t, &scratch, &ahead, 0.0f, INFINITY, NULL),
+                   RH_ERR_POLYHEDRON_NOT_BUILT, "the count changed");
+        }
+        /* Words past the count are not sealed: they may hold anything. */
+        memcpy(&scratch, &built_crate, sizeof scratch);
+        memset(&scratch.planes[6], 0xFF, sizeof scratch.planes[6]);
+        STATUS(t, polyhedron_intersect(t, &scratch, &ahead, 0.0f, INFINITY, &h2), RH_OK,
+               "unused planes of 0xFF bytes");
+        CHECK(t, h2.t == 4.0f && h2.shape == 4, "unused planes of 0xFF bytes: the same hit");
+    }
+
+    /* Every build status, and nothing written with any of them. */
+    static const struct {
+        rh_plane p[6];
+        size_t count;
+        rh_status want;
+        const char *what;
+    } builds[] = {
+        {{{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1}}, 3, RH_ERR_POLYHEDRON_UNBOUNDED,
+         "three planes"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1}, {0, 1, 0, -1}, {0, 0, -1, 4}}, 5,
+         RH_ERR_POLYHEDRON_UNBOUNDED, "five planes of a box"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1}, {0, 1, 0, -1}, {0, 0, -1, 4},
+          {0, 0, -1, 5}},
+         6, RH_ERR_POLYHEDRON_UNBOUNDED, "no face facing +z"},
+        {{{0, 0, 0, 0}}, 0, RH_ERR_POLYHEDRON_UNBOUNDED, "no planes"},
+        {{{1, 0, 0, 0}, {-1, 0, 0, 1}, {0, -1, 0, -1}, {0, 1, 0, -1}, {0, 0, -1, 4},
+          {0, 0, 1, -6}},
+         6, RH_ERR_POLYHEDRON_EMPTY, "x <= 0 and x >= 1"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, -1}, {NAN, -1, 0, -1}, {0, 1, 0, -1}, {0, 0, -1, 4},
+          {0, 0, 1, -6}},
+         6, RH_ERR_POLYHEDRON_NOT_FINITE, "a NaN coefficient"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, INFINITY}}, 2, RH_ERR_POLYHEDRON_NOT_FINITE,
+         "d inf, before the count of four"},
+        {{{-1, 0, 0, -1}, {0, 0, 0, -1}, {0, -1, 0, -1}, {0, 1, 0, -1}, {0, 0, -1, 4},
+          {0, 0, 1, -6}},
+         6, RH_ERR_POLYHEDRON_NORMAL_ZERO, "a zero normal"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1}, {1e-35f, 1, 0, -1}, {0, 0, -1, 4},
+          {0, 0, 1, -6}},
+         6, RH_ERR_POLYHEDRON_NORMAL_SKEWED, "a normal component 1e-35 of the largest"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, -PAST_MAX_COORD}, {0, -1, 0, -1}, {0, 1, 0, -1},
+          {0, 0, -1, 4}, {0, 0, 1, -6}},
+         6, RH_ERR_POLYHEDRON_TOO_FAR, "d = -2^41"},
+        {{{-1, 0, 0, -PAST_MAX_COORD}, {1, 0, 0, NAN}, {0, -1, 0, -1}, {0, 1, 0, -1},
+          {0, 0, -1, 4}, {0, 0, 1, -6}},
+         6, RH_ERR_POLYHEDRON_TOO_FAR, "plane 0 too far before plane 1 NaN"},
+        {{{0, 0, 0, NAN}}, 1, RH_ERR_POLYHEDRON_NOT_FINITE, "not finite before normal zero"},
+        {{{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1}, {0, 1, 0, -1}, {0, 0, -2, 8},
+          {0, 0, 1, -6}},
+         6, RH_OK, "a normal of length 2"},
+    };
+    for (size_t i = 0; i < sizeof builds / sizeof builds[0]; i++) {
+        rh_status want = in_family(F, builds[i].want);
+        fill_pattern(&scratch);
+        STATUS(t, rh_polyhedron_build(builds[i].p, builds[i].count, &scratch), want,
+               builds[i].what);
+        if (want != RH_OK) {
+            CHECK(t, pattern_kept(&scratch), "a refused build wrote *out");
+        }
+    }
+    /* The count is checked before any plane is read: 6 planes passed as 33
+     * are safe only because the call refuses before reading. */
+    fill_pattern(&scratch);
+    STATUS(t, rh_polyhedron_build(crate_planes, RH_MAX_POLYHEDRON_PLANES + 1, &scratch),
+           RH_ERR_POLYHEDRON_TOO_MANY_PLANES, "33 planes");
+    STATUS(t, rh_polyhedron_build(crate_planes, SIZE_MAX, &scratch),
+           RH_ERR_POLYHEDRON_TOO_MANY_PLANES, "SIZE_MAX planes");
+    CHECK(t, pattern_kept(&scratch), "too many planes: nothing written");
+
+    /* Points: every status, in rayhit's order. */
+    static const struct {
+        rh_vec3 p[8];
+        size_t count;
+        rh_status want;
+        const char *what;
+    } hulls[] = {
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 3, RH_ERR_POLYHEDRON_TOO_FEW_POINTS, "three points"},
+        {{{0, 0, 0}}, 0, RH_ERR_POLYHEDRON_TOO_FEW_POINTS, "no points"},
+        {{{NAN, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 3, RH_ERR_POLYHEDRON_TOO_FEW_POINTS,
+         "too few before not finite"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}, {0, 0, 1}}, 4, RH_ERR_POLYHEDRON_NOT_FINITE,
+         "a NaN point"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, -INFINITY}}, 4, RH_ERR_POLYHEDRON_NOT_FINITE,
+         "a point at -inf"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, PAST_MAX_COORD}}, 4, RH_ERR_POLYHEDRON_TOO_FAR,
+         "a point at 2^41"},
+        {{{PAST_MAX_COORD, 0, 0}, {NAN, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 4,
+         RH_ERR_POLYHEDRON_TOO_FAR, "point 0 too far before point 1 NaN"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 0, 1}}, 5,
+         RH_ERR_POLYHEDRON_REPEATED_POINT, "point 3 repeats point 1"},
+        {{{0, 0, 0}, {0, 0, 0}, {NAN, 1, 0}, {0, 0, 1}}, 4, RH_ERR_POLYHEDRON_REPEATED_POINT,
+         "point 1 repeated before point 2 NaN"},
+        {{{0, 0, 4}, {1, 0, 4}, {0, 1, 4}, {1, 1, 4}, {0.5f, 0.25f, 4}}, 5,
+         RH_ERR_POLYHEDRON_COPLANAR, "five points on z = 4"},
+        {{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}, 4, RH_ERR_POLYHEDRON_COPLANAR,
+         "four points on a line"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 4, RH_OK, "a tetrahedron"},
+        {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.25f, 0.25f, 0.25f}}, 5, RH_OK,
+         "a tetrahedron and a point inside"},
+    };
+    for (size_t i = 0; i < sizeof hulls / sizeof hulls[0]; i++) {
+        rh_status want = in_family(F, hulls[i].want);
+        fill_pattern(&scratch);
+        STATUS(t, rh_polyhedron_from_points(hulls[i].p, hulls[i].count, &scratch), want,
+               hulls[i].what);
+        if (want != RH_OK) {
+            CHECK(t, pattern_kept(&scratch), "a refused hull wrote *out");
+        }
+    }
+    for (size_t i = 0; i < 32; i++) {
+        float a = (float)i * (6.2831853f / 32.0f);
+        prism[i] = vec_of(10.0f * cosf(a), 10.0f * sinf(a), 0.0f);
+        prism[32 + i] = vec_of(prism[i].x, prism[i].y, 5.0f);
+    }
+    fill_pattern(&scratch);
+    STATUS(t, rh_polyhedron_from_points(prism, 64, &scratch),
+           in_family(F, RH_ERR_POLYHEDRON_TOO_MANY_PLANES), "a hull of 34 faces");
+    /* As for planes, the count before any point is read. */
+    STATUS(t, rh_polyhedron_from_points(crate_corners, RH_MAX_HULL_POINTS + 1, &scratch),
+           RH_ERR_POLYHEDRON_TOO_MANY_POINTS, "65 points");
+    STATUS(t, rh_polyhedron_from_points(crate_corners, SIZE_MAX, &scratch),
+           RH_ERR_POLYHEDRON_TOO_MANY_POINTS, "SIZE_MAX points");
+    CHECK(t, pattern_kept(&scratch), "hulls refused: nothing written");
+
+    /* Pointers: in parameter order, each NULL then misaligned, before the
+     * count; NULL input only with count 0. */
+    static union {
+        rh_polyhedron p;
+        unsigned char bytes[sizeof(rh_polyhedron) + 8];
+    } out_buffer;
+    rh_polyhedron *misaligned_out = (rh_polyhedron *)(void *)(out_buffer.bytes + 2);
+    fill_pattern(&scratch);
+    STATUS(t, rh_polyhedron_build(NULL, 6, &scratch), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_build(planes NULL, count 6)");
+    STATUS(t, rh_polyhedron_build(NULL, SIZE_MAX, &scratch), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_build(planes NULL) before the count");
+    STATUS(t, rh_polyhedron_build(NULL, 0, &scratch), in_family(F, RH_ERR_POLYHEDRON_UNBOUNDED),
+           "rh_polyhedron_build(planes NULL, count 0)");
+    STATUS(t, rh_polyhedron_build(crate_planes, 6, NULL), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_build(out NULL)");
+    STATUS(t, rh_polyhedron_build(crate_planes, SIZE_MAX, NULL), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_build(out NULL) before the count");
+    STATUS(t, rh_polyhedron_build(misaligned_copy(crate_planes, sizeof crate_planes), 6, &scratch),
+           RH_ERR_MISALIGNED, "rh_polyhedron_build(planes misaligned)");
+    STATUS(t, rh_polyhedron_build(misaligned_copy(crate_planes, sizeof crate_planes), 0, &scratch),
+           RH_ERR_MISALIGNED, "rh_polyhedron_build(planes misaligned, count 0)");
+    STATUS(t, rh_polyhedron_build(misaligned_copy(crate_planes, sizeof crate_planes), 6, NULL),
+           RH_ERR_MISALIGNED, "build: planes misaligned before out NULL");
+    STATUS(t, rh_polyhedron_build(crate_planes, 6, misaligned_out), RH_ERR_MISALIGNED,
+           "rh_polyhedron_build(out misaligned)");
+    STATUS(t, rh_polyhedron_from_points(NULL, 8, &scratch), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_from_points(points NULL, count 8)");
+    STATUS(t, rh_polyhedron_from_points(NULL, 0, &scratch),
+           in_family(F, RH_ERR_POLYHEDRON_TOO_FEW_POINTS),
+           "rh_polyhedron_from_points(points NULL, count 0)");
+    STATUS(t, rh_polyhedron_from_points(crate_corners, 8, NULL), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_from_points(out NULL)");
+    STATUS(t, rh_polyhedron_from_points(crate_corners, SIZE_MAX, NULL), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_from_points(out NULL) before the count");
+    STATUS(t,
+           rh_polyhedron_from_points(misaligned_copy(crate_corners, sizeof crate_corners), 8,
+                                     &scratch),
+           RH_ERR_MISALIGNED, "rh_polyhedron_from_points(points misaligned)");
+    STATUS(t,
+           rh_polyhedron_from_points(misaligned_copy(crate_corners, sizeof crate_corners), 8,
+                                     NULL),
+           RH_ERR_MISALIGNED, "from points: points misaligned before out NULL");
+    STATUS(t, rh_polyhedron_from_points(crate_corners, 8, misaligned_out), RH_ERR_MISALIGNED,
+           "rh_polyhedron_from_points(out misaligned)");
+    CHECK(t, pattern_kept(&scratch), "pointers refused: nothing written");
+
+    /* The query's pointers, before the range and the seal. */
+    fill_sentinel(&h);
+    STATUS(t, polyhedron_intersect(t, NULL, &ahead, 0.0f, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "rh_polyhedron_intersect(polyhedron NULL)");
+    STATUS(t, polyhedron_intersect(t, &built_crate, NULL, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_polyhedron_intersect(ray NULL)");
+    STATUS(t, rh_polyhedron_intersect(&built_crate, &ahead, 0.0f, INFINITY, NULL),
+           RH_ERR_NULL_POINTER, "rh_polyhedron_intersect(out_hit NULL)");
+    STATUS(t,
+           polyhedron_intersect(t, misaligned_copy(&built_crate, sizeof built_crate), &ahead, 0.0f,
+                                INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_polyhedron_intersect(polyhedron misaligned)");
+    STATUS(t,
+           polyhedron_intersect(t, &built_crate, misaligned_copy(&ahead, sizeof ahead), 0.0f,
+                                INFINITY, NULL),
+           RH_ERR_MISALIGNED, "rh_polyhedron_intersect(ray misaligned)");
+    STATUS(t,
+           rh_polyhedron_intersect(&built_crate, &ahead, 0.0f, INFINITY,
+                                   (rh_hit *)(void *)(out_buffer.bytes + 1)),
+           RH_ERR_MISALIGNED, "rh_polyhedron_intersect(out_hit misaligned)");
+    STATUS(t,
+           polyhedron_intersect(t, misaligned_copy(&built_crate, sizeof built_crate), NULL, 0.0f,
+                                INFINITY, NULL),
+           RH_ERR_MISALIGNED, "polyhedron misaligned before ray NULL");
+    memset(&scratch, 0, sizeof scratch);
+    STATUS(t, rh_polyhedron_intersect(&scratch, &ahead, NAN, INFINITY, NULL), RH_ERR_NULL_POINTER,
+           "polyhedron: out_hit NULL before the range and the seal");
+    STATUS(t, rh_polyhedron_intersect(&scratch, NULL, 0.0f, INFINITY, &h), RH_ERR_NULL_POINTER,
+           "polyhedron: ray NULL");
+    CHECK(t, untouched(&h), "polyhedron: no write after RH_ERR_NULL_POINTER");
+}
+
 void rh_check_statuses(rh_tally *t)
 {
     check_names(t);
@@ -1313,6 +2580,10 @@ void rh_check_statuses(rh_tally *t)
     check_ranges(t);
     check_rays(t);
     check_records(t);
+    check_oriented_boxes(t);
+    check_polygons(t);
+    check_meshes(t);
+    check_polyhedra(t);
 }
 
 /* ---- the vectors ------------------------------------------------------------ */
@@ -1407,10 +2678,18 @@ void rh_check_vectors(rh_tally *t)
             } else if (vector_scene[i].tag == RH_SHAPE_SLAB) {
                 got = slab_intersect(t, &vector_scene[i].data.slab, &ray, t_min, t_max, &h);
                 compare(t, c, "rh_slab_intersect", got, &h, single, want);
-            } else {
-                got = plane_intersect(t, &vector_scene[i].data.plane, vector_scene[i].flags, &ray, t_min, t_max,
-                                      &h);
+            } else if (vector_scene[i].tag == RH_SHAPE_ORIENTED_BOX) {
+                got = oriented_box_intersect(t, &vector_scene[i].data.oriented_box, &ray, t_min,
+                                             t_max, &h);
+                compare(t, c, "rh_oriented_box_intersect", got, &h, single, want);
+            } else if (vector_scene[i].tag == RH_SHAPE_PLANE) {
+                got = plane_intersect(t, &vector_scene[i].data.plane, vector_scene[i].flags, &ray,
+                                      t_min, t_max, &h);
                 compare(t, c, "rh_plane_intersect", got, &h, single, want);
+            } else {
+                /* A tag the vectors should not hold: no one-shape call to
+                 * compare, so it is a failure rather than a guess. */
+                CHECK(t, 0, "vector shape with a tag that has no one-shape call");
             }
             got = intersect(t, &vector_scene[i], 1, &ray, t_min, t_max, &h);
             compare(t, c, "rh_intersect on one shape", got, &h, single, want);

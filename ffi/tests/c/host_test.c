@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "checks.h"
+#include "pointer_vectors.h"
 
 int main(void)
 {
@@ -16,6 +17,7 @@ int main(void)
     rh_check_statuses(&tally);
     printf("statuses: %lu checks\n", tally.passed + tally.failed);
     rh_check_vectors(&tally);
+    rh_check_pointer_vectors(&tally);
     printf("host: %lu passed, %lu failed\n", tally.passed, tally.failed);
     return tally.failed == 0 ? 0 : 1;
 }
