@@ -166,6 +166,29 @@ impl<const N: usize> Spans<N> {
     }
 }
 
+/// Where a [`Solid`](crate::Solid) writes its spans: a [`Spans`] list, or
+/// an adapter that converts them on the way (an instance's, to world t).
+/// A solid calls [`clear`](Self::clear) once, then
+/// [`push`](Self::push) for each span in order of t.
+pub trait SpanSink {
+    /// Removes every span written so far.
+    fn clear(&mut self);
+
+    /// Appends a span after the others, or returns [`Full`] and changes
+    /// nothing.
+    fn push(&mut self, span: Span) -> Result<(), Full>;
+}
+
+impl<const N: usize> SpanSink for Spans<N> {
+    fn clear(&mut self) {
+        Spans::clear(self);
+    }
+
+    fn push(&mut self, span: Span) -> Result<(), Full> {
+        Spans::push(self, span)
+    }
+}
+
 impl<const N: usize> core::ops::Deref for Spans<N> {
     type Target = [Span];
     fn deref(&self) -> &[Span] {

@@ -112,7 +112,7 @@
 // on purpose: they are true for NaN, which must be refused too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::hit::{Full, Hit, Span, Spans};
+use crate::hit::{Full, Hit, Span, SpanSink};
 use crate::math::{self, gamma, DefaultBackend};
 use crate::ray::{Interval, Ray, MAX_COORD};
 use crate::shape::{Bounds, Solid, Surface};
@@ -758,15 +758,10 @@ impl<S: Surface> Surface for Instance<S> {
 impl<S: Solid> Solid for Instance<S> {
     /// The object's spans on the object ray, each end mapped to world t
     /// (step 5, unclamped: the ends are not clipped to the range) with its
-    /// normal and bound; spans that no longer meet `range` after the
-    /// conversion's rounding are dropped. Returns [`Full`] if the object
-    /// has more than `N` spans there.
-    fn spans<const N: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<N>,
-    ) -> Result<(), Full> {
+    /// normal and bound, as the object writes them; spans that no longer
+    /// meet `range` after the conversion's rounding are dropped. Returns
+    /// [`Full`] if `out` cannot take the spans that remain.
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
         out.clear();
         if !(range.min < range.max) {
             return Ok(());
@@ -774,24 +769,51 @@ impl<S: Solid> Solid for Instance<S> {
         let Some((object, len, start)) = self.object_ray(ray) else {
             return Ok(());
         };
-        // The widened object range, and the conversion filtered exactly
-        // below, so that rounding cannot drop a span.
-        let mut local = Spans::<N>::new();
+        // The widened object range, and the conversion filtered exactly in
+        // `WorldSpans::push`, so that rounding cannot drop a span.
+        let mut world = WorldSpans {
+            instance: self,
+            ray,
+            object: &object,
+            len,
+            start,
+            range,
+            out,
+        };
         self.shape
-            .spans(&object, Self::object_range(range, len, start), &mut local)?;
-        for s in local.iter() {
-            let t0 = start + s.enter.t / len;
-            let t1 = start + s.exit.t / len;
-            let t1 = if t1 < t0 { t0 } else { t1 };
-            if !range.overlaps(t0, t1) {
-                continue;
-            }
-            out.push(Span {
-                enter: self.world_hit(ray, &object, &s.enter, t0),
-                exit: self.world_hit(ray, &object, &s.exit, t1),
-            })?;
+            .spans(&object, Self::object_range(range, len, start), &mut world)
+    }
+}
+
+/// The sink an instance hands its object: each object span goes to world t
+/// and on to `out` as it is written, so no second list is needed.
+struct WorldSpans<'a, S> {
+    instance: &'a Instance<S>,
+    ray: &'a Ray,
+    object: &'a Ray,
+    len: f32,
+    start: f32,
+    range: Interval,
+    out: &'a mut dyn SpanSink,
+}
+
+impl<S> SpanSink for WorldSpans<'_, S> {
+    fn clear(&mut self) {
+        self.out.clear();
+    }
+
+    fn push(&mut self, s: Span) -> Result<(), Full> {
+        let t0 = self.start + s.enter.t / self.len;
+        let t1 = self.start + s.exit.t / self.len;
+        let t1 = if t1 < t0 { t0 } else { t1 };
+        if !self.range.overlaps(t0, t1) {
+            return Ok(());
         }
-        Ok(())
+        let (ray, object) = (self.ray, self.object);
+        self.out.push(Span {
+            enter: self.instance.world_hit(ray, object, &s.enter, t0),
+            exit: self.instance.world_hit(ray, object, &s.exit, t1),
+        })
     }
 }
 

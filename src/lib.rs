@@ -83,7 +83,7 @@ pub mod shapes;
 
 pub use budget::{Budget, Exhausted};
 pub use glam;
-pub use hit::{normal_tolerance, Full, Hit, Span, Spans};
+pub use hit::{normal_tolerance, Full, Hit, Span, SpanSink, Spans};
 #[cfg(all(feature = "instance", feature = "box"))]
 pub use instance::OrientedBox;
 #[cfg(feature = "instance")]

@@ -1,6 +1,6 @@
 //! The traits every surface implements, and the bounds they report.
 
-use crate::hit::{Full, Hit, Spans};
+use crate::hit::{Full, Hit, SpanSink};
 use crate::ray::{Interval, Ray};
 use glam::Vec3;
 
@@ -27,16 +27,15 @@ pub trait Surface {
 /// A surface that encloses a region: it also answers where along the ray the
 /// ray is inside, which is what CSG, bounding volumes and any-hit queries are
 /// built on.
+///
+/// The trait is object-safe: a CSG program holds its leaves as
+/// `&dyn Solid`, whatever their types.
 pub trait Solid: Surface {
     /// Clears `out` and writes the sorted, disjoint spans of the whole line
-    /// that meet `range` (their ends are not clipped to it). Returns [`Full`]
-    /// if there are more than `N`.
-    fn spans<const N: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<N>,
-    ) -> Result<(), Full>;
+    /// that meet `range` (their ends are not clipped to it), in order.
+    /// Returns [`Full`] if `out` cannot take them all (a [`Spans<N>`](crate::Spans)
+    /// holds N).
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full>;
 }
 
 /// An axis-aligned box `min ≤ p ≤ max`; components may be infinite.

@@ -81,7 +81,7 @@
 //! same t (a span of zero length); a ray in its plane meets it along a
 //! segment, entering through an edge.
 
-use crate::hit::{Full, Hit, Span, Spans};
+use crate::hit::{Full, Hit, Span, SpanSink};
 use crate::math::{self, gamma};
 use crate::ray::{Interval, Ray, MAX_COORD};
 use crate::shape::{Bounds, Solid, Surface};
@@ -638,12 +638,7 @@ impl Solid for Aabb {
     /// (step 6 for both ends), if the conservative slab interval is not
     /// empty and meets `range`. If rounding puts the exit before the entry
     /// (a ray through an edge), the span has zero length at the entry.
-    fn spans<const N: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<N>,
-    ) -> Result<(), Full> {
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
         out.clear();
         let Some(s) = self.slabs(ray, range) else {
             return Ok(());

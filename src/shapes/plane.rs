@@ -27,7 +27,7 @@
 //! origin is near the plane) or v_d does (the ray grazes it); both are
 //! ill-conditioned, not inaccurate.
 
-use crate::hit::{Full, Hit, Span, Spans};
+use crate::hit::{Full, Hit, Span, SpanSink};
 use crate::math::{self, Backend, DefaultBackend};
 use crate::ray::{Interval, Ray, MAX_COORD};
 use crate::shape::{Bounds, Solid, Surface};
@@ -329,12 +329,7 @@ impl Solid for Plane {
     /// The half-space N·p + d ≤ 0 along the ray: [t, +∞) if the ray enters it,
     /// (−∞, t] if it leaves, the whole line if the ray is parallel and starts
     /// inside (or on the plane), nothing if parallel and outside.
-    fn spans<const N: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<N>,
-    ) -> Result<(), Full> {
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
         out.clear();
         let (crossing, vo) = self.crossing::<DefaultBackend>(ray);
         let (enter, exit) = match crossing {

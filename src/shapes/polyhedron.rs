@@ -84,7 +84,7 @@
 //! half-spaces), so every polyhedron has finite [`Bounds`], computed once
 //! from its vertices.
 
-use crate::hit::{Full, Hit, Span, Spans};
+use crate::hit::{Full, Hit, Span, SpanSink};
 use crate::math::{self, gamma};
 use crate::ray::{Interval, Ray, MAX_COORD};
 use crate::shape::{Bounds, Solid, Surface};
@@ -1557,12 +1557,7 @@ impl<const N: usize> Surface for ConvexPolyhedron<N> {
 
 impl<const N: usize> Solid for ConvexPolyhedron<N> {
     /// At most one span, [`ConvexPolyhedron::span`]'s.
-    fn spans<const M: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<M>,
-    ) -> Result<(), Full> {
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
         out.clear();
         match self.span(ray, range) {
             Some(s) => out.push(Span {

@@ -23,7 +23,7 @@
 //! [`MAX_PLANE_DISTANCE`](crate::shapes::plane::MAX_PLANE_DISTANCE)) is
 //! inside for every t or for none, by the side of its origin.
 
-use crate::hit::{Full, Hit, Span, Spans};
+use crate::hit::{Full, Hit, Span, SpanSink, Spans};
 use crate::math::{self, gamma};
 use crate::ray::{Interval, Ray};
 use crate::shape::{Bounds, Solid, Surface};
@@ -230,12 +230,7 @@ impl Solid for Slab {
     /// At most one span: between the two faces' crossings, or the whole
     /// line for a ray parallel to the faces whose origin lies between them
     /// (ends at ±∞ with no error).
-    fn spans<const N: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<N>,
-    ) -> Result<(), Full> {
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
         out.clear();
         match self.span(ray) {
             Some(s) if range.overlaps(s.enter.t, s.exit.t) => out.push(s),

@@ -36,7 +36,7 @@
 //! No step assumes a fused multiply-add; every result is the same bit
 //! pattern on every target.
 
-use crate::hit::{Full, Hit, Span, Spans};
+use crate::hit::{Full, Hit, Span, SpanSink};
 use crate::math::{self, Backend, DefaultBackend};
 use crate::ray::{Interval, Ray, MAX_COORD};
 use crate::shape::{Bounds, Solid, Surface};
@@ -339,12 +339,7 @@ impl Surface for Sphere {
 impl Solid for Sphere {
     /// At most one span, [t0, t1], from the robust roots; a tangent ray gives
     /// a span of zero length.
-    fn spans<const N: usize>(
-        &self,
-        ray: &Ray,
-        range: Interval,
-        out: &mut Spans<N>,
-    ) -> Result<(), Full> {
+    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
         out.clear();
         let Some((t0, t1)) = self.roots::<DefaultBackend>(ray, range.min >= 0.0) else {
             return Ok(());
