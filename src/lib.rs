@@ -49,6 +49,7 @@
 //! | `polygon` | yes | [`Polygon`] (borrowed vertices) and [`OwnedPolygon`] (const-generic capacity): planar, convex or concave, watertight `robust` and the notes' `dominant_axis` |
 //! | `instance` | yes | [`Instance`]: any surface through an affine map (the ray into object space, t and the normal back); with `box`, [`OrientedBox`] |
 //! | `polyhedron` | yes | [`ConvexPolyhedron`]: up to N half-spaces, from planes or from points, with entering and exiting faces |
+//! | `csg` | yes | [`Csg`]: union, intersection and difference of any solids (`&dyn Solid` leaves), a postfix program in fixed memory with two evaluators; [`Expr`] builds one |
 //! | `micromath` | no | the approximate backend `math::Fast`, for explicit use |
 //! | `fast-math` | no | makes `math::Fast` the default backend |
 //! | `hw-sqrt` | no | `vsqrt.f32` for square roots on hard-float Cortex-M (same bits as libm) |
@@ -73,6 +74,8 @@
 #![warn(missing_docs)]
 
 pub mod budget;
+#[cfg(feature = "csg")]
+pub mod csg;
 pub mod hit;
 #[cfg(feature = "instance")]
 pub mod instance;
@@ -82,6 +85,8 @@ pub mod shape;
 pub mod shapes;
 
 pub use budget::{Budget, Exhausted};
+#[cfg(feature = "csg")]
+pub use csg::{Csg, CsgError, Expr, Step};
 pub use glam;
 pub use hit::{normal_tolerance, Full, Hit, Span, SpanSink, Spans};
 #[cfg(all(feature = "instance", feature = "box"))]

@@ -147,6 +147,13 @@ impl Interval {
         t > self.min && t < self.max
     }
 
+    /// Whether no t lies inside: `min >= max`, or a bound is NaN.
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN bounds are empty too
+    pub fn is_empty(&self) -> bool {
+        !(self.min < self.max)
+    }
+
     /// Whether the closed span [`t0`, `t1`] meets this open interval.
     #[inline]
     pub fn overlaps(&self, t0: f32, t1: f32) -> bool {

@@ -1,6 +1,7 @@
 //! The traits every surface implements, and the bounds they report.
 
 use crate::hit::{Full, Hit, SpanSink};
+use crate::math::{self, gamma};
 use crate::ray::{Interval, Ray};
 use glam::Vec3;
 
@@ -58,6 +59,68 @@ impl Bounds {
     pub fn contains(&self, p: Vec3) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
+
+    /// The smallest box holding both.
+    pub fn union(&self, other: &Bounds) -> Bounds {
+        let pick = |a: f32, b: f32, low: bool| if (a < b) == low { a } else { b };
+        Bounds {
+            min: Vec3::from(componentwise(self.min, other.min, |a, b| pick(a, b, true))),
+            max: Vec3::from(componentwise(self.max, other.max, |a, b| pick(a, b, false))),
+        }
+    }
+
+    /// The box both boxes hold; empty (min > max on some axis) if they are
+    /// disjoint, which [`misses`](Self::misses) then reports for every ray
+    /// that crosses the gap's axis obliquely (and a box that bounds nothing
+    /// may be met anyway: the test stays conservative).
+    pub fn intersection(&self, other: &Bounds) -> Bounds {
+        let pick = |a: f32, b: f32, low: bool| if (a < b) == low { a } else { b };
+        Bounds {
+            min: Vec3::from(componentwise(self.min, other.min, |a, b| pick(a, b, false))),
+            max: Vec3::from(componentwise(self.max, other.max, |a, b| pick(a, b, true))),
+        }
+    }
+
+    /// Whether the ray certainly misses the box inside `range`: a slab test
+    /// with each crossing widened by γ₄ of its magnitude (its three
+    /// roundings and the widening's own), so that it never reports a miss
+    /// for a ray that meets the box. A NaN crossing (an origin on a slab
+    /// plane with a zero direction component, or the widening of an
+    /// infinite crossing) constrains nothing; a subnormal direction
+    /// component, whose reciprocal can overflow where the crossing is
+    /// finite, skips the test. Cost: three divisions and a few
+    /// comparisons.
+    #[inline]
+    pub fn misses(&self, ray: &Ray, range: Interval) -> bool {
+        let (o, d) = (ray.origin().to_array(), ray.direction().to_array());
+        let (lo, hi) = (self.min.to_array(), self.max.to_array());
+        let (mut near, mut far) = (f32::NEG_INFINITY, f32::INFINITY);
+        for i in 0..3 {
+            if (d[i].to_bits() & 0x7fff_ffff).wrapping_sub(1) < 0x007f_ffff {
+                return false;
+            }
+            let inv = 1.0 / d[i];
+            let (a, b) = ((lo[i] - o[i]) * inv, (hi[i] - o[i]) * inv);
+            let (a, b) = if d[i].is_sign_negative() {
+                (b, a)
+            } else {
+                (a, b)
+            };
+            let (a, b) = (a - math::abs(a) * gamma(4), b + math::abs(b) * gamma(4));
+            if a > near {
+                near = a;
+            }
+            if b < far {
+                far = b;
+            }
+        }
+        !(near <= far && range.overlaps(near, far))
+    }
+}
+
+/// `f` on each pair of components.
+fn componentwise(a: Vec3, b: Vec3, f: impl Fn(f32, f32) -> f32) -> [f32; 3] {
+    [f(a.x, b.x), f(a.y, b.y), f(a.z, b.z)]
 }
 
 #[cfg(feature = "defmt")]

@@ -70,6 +70,8 @@
 //! - [`triangle`]: the reference triangle (Plücker signs and the plane
 //!   level in double-double), its test cases and its conditioning test;
 //! - [`ulp`]: f32 spacing, ULP error and exact f32 stepping;
+//! - [`csg`]: the reference CSG solid (point-membership classification
+//!   along the ray), its scenes, cases and inside/outside samples;
 //! - [`conditioning`]: whether a ray's answer is fragile under ±2-ULP input
 //!   perturbation;
 //! - [`rays`]: seeded test-ray distributions;
@@ -87,6 +89,7 @@ mod accuracy;
 
 pub mod boxes;
 pub mod conditioning;
+pub mod csg;
 pub mod hit;
 pub mod instance;
 pub mod kdop;

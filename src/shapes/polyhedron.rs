@@ -1226,40 +1226,6 @@ impl<const N: usize> ConvexPolyhedron<N> {
         Some(clip)
     }
 
-    /// Step 0: whether the ray certainly misses the stored bounds in
-    /// `range`, by slabs (the crossings widened by γ₄ of their magnitude
-    /// for their three roundings and the widening's; a NaN, from an origin
-    /// on a slab plane with a zero direction component or from widening
-    /// an infinite crossing, constrains nothing). A direction component
-    /// that is subnormal (whose reciprocal can overflow where the crossing
-    /// is finite) skips the test.
-    #[inline]
-    fn misses_bounds(&self, ray: &Ray, range: Interval) -> bool {
-        let (o, d) = (ray.origin().to_array(), ray.direction().to_array());
-        let (lo, hi) = (self.bounds.min.to_array(), self.bounds.max.to_array());
-        let (mut near, mut far) = (f32::NEG_INFINITY, f32::INFINITY);
-        for i in 0..3 {
-            if (d[i].to_bits() & 0x7fff_ffff).wrapping_sub(1) < 0x007f_ffff {
-                return false;
-            }
-            let inv = 1.0 / d[i];
-            let (a, b) = ((lo[i] - o[i]) * inv, (hi[i] - o[i]) * inv);
-            let (a, b) = if d[i].is_sign_negative() {
-                (b, a)
-            } else {
-                (a, b)
-            };
-            let (a, b) = (a - math::abs(a) * gamma(4), b + math::abs(b) * gamma(4));
-            if a > near {
-                near = a;
-            }
-            if b < far {
-                far = b;
-            }
-        }
-        !(near <= far && range.overlaps(near, far))
-    }
-
     /// Step 4: every face with its level and rate evaluated exactly and
     /// rounded to pairs within 5u² of themselves, and the entering and
     /// exiting faces decided exactly (to within about 2⁻⁴² relative of the
@@ -1358,7 +1324,8 @@ impl<const N: usize> ConvexPolyhedron<N> {
     /// guess (the closest hit of a ray from outside needs only the entry).
     #[inline]
     fn clip(&self, ray: &Ray, range: Interval, need_exit: bool) -> Option<(usize, usize)> {
-        if self.misses_bounds(ray, range) {
+        // Step 0: the bounds' conservative slab test.
+        if self.bounds.misses(ray, range) {
             return None;
         }
         let fast = self.clip_fast(ray)?;
