@@ -30,6 +30,9 @@ use std::time::Instant;
 // benches/, hence the path).
 #[path = "tradeoff/boxes.rs"]
 mod boxes;
+#[cfg(feature = "csg")]
+#[path = "tradeoff/csg.rs"]
+mod csg;
 #[cfg(feature = "instance")]
 #[path = "tradeoff/instance.rs"]
 mod instance;
@@ -283,6 +286,8 @@ fn main() {
         Ok("box") => return println!("{}", markdown(&boxes::rows(n))),
         #[cfg(feature = "polyhedron")]
         Ok("polyhedron") => return println!("{}", markdown(&polyhedron::rows(n))),
+        #[cfg(feature = "csg")]
+        Ok("csg") => return println!("{}", markdown(&csg::rows(n))),
         _ => {}
     }
     let mut rows = Vec::new();
@@ -361,6 +366,8 @@ fn main() {
     rows.extend(instance::rows(n));
     #[cfg(feature = "polyhedron")]
     rows.extend(polyhedron::rows(n));
+    #[cfg(feature = "csg")]
+    rows.extend(csg::rows(n));
 
     let dir = output_dir();
     std::fs::create_dir_all(&dir).expect("create target/tradeoff");

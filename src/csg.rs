@@ -52,8 +52,10 @@
 //! programs only look inside the range.
 
 use crate::hit::{Full, Hit, Span, SpanSink, Spans};
-use crate::ray::{Interval, Ray};
+use crate::math::{self, gamma};
+use crate::ray::{Interval, Ray, MAX_COORD};
 use crate::shape::{Bounds, Solid, Surface};
+use glam::Vec3;
 
 /// One step of a postfix CSG program.
 #[derive(Clone, Copy)]
@@ -494,8 +496,34 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
     /// inside it. [`Full`] if a list overflows.
     pub fn closest_hit_spans(&self, ray: &Ray, range: Interval) -> Result<Option<Hit>, Full> {
         let mut spans = Spans::<N>::new();
-        self.eval_spans(ray, range, true, &mut spans)?;
+        self.spans_with(ray, range, true, &mut spans)?;
         Ok(spans.first_hit(range))
+    }
+
+    /// The spans that meet `range` (world t), evaluated in the ray's
+    /// frame ([`Frame`]).
+    fn spans_with(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        prune: bool,
+        out: &mut dyn SpanSink,
+    ) -> Result<(), Full> {
+        if range.is_empty() {
+            out.clear();
+            return Ok(());
+        }
+        let frame = Frame::new(ray, &self.bounds());
+        if !frame.moved {
+            return self.eval_spans(ray, range, prune, out);
+        }
+        let mut world = WorldSpans {
+            frame: &frame,
+            ray,
+            range,
+            out,
+        };
+        self.eval_spans(&frame.ray, frame.local(range), prune, &mut world)
     }
 
     /// [`closest_hit_spans`](Self::closest_hit_spans) with nothing
@@ -503,7 +531,7 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
     /// baseline (`brute`), and a check of the pruning.
     pub fn closest_hit_brute(&self, ray: &Ray, range: Interval) -> Result<Option<Hit>, Full> {
         let mut spans = Spans::<N>::new();
-        self.eval_spans(ray, range, false, &mut spans)?;
+        self.spans_with(ray, range, false, &mut spans)?;
         Ok(spans.first_hit(range))
     }
 
@@ -511,7 +539,9 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
     /// at `t` counts as the side the ray goes on to), by the single-hit
     /// evaluator: O(height) memory, never [`Full`].
     pub fn inside_after(&self, ray: &Ray, t: f32) -> bool {
-        self.walk(self.root(), ray, Interval::new(t, f32::INFINITY))
+        let frame = Frame::new(ray, &self.bounds());
+        let s = if frame.moved { t - frame.t0 } else { t };
+        self.walk(self.root(), &frame.ray, Interval::new(s, f32::INFINITY))
             .1
     }
 
@@ -721,6 +751,133 @@ fn merge(op: Operator, a: &[Span], b: &[Span], out: &mut dyn SpanSink) -> Result
     }
 }
 
+/// The line a program is evaluated on. For a ray from afar, its origin is
+/// moved along the exact line (the given direction, not its f32 unit
+/// rounding, which turns the line by up to u: 0.1 at 10⁶) to the point
+/// nearest the centre of the program's bounds, error-free but for one
+/// rounding (TwoProduct for τ·vⱼ, TwoSum with oⱼ, the direction's low part
+/// times τ): the leaves then compute, and the merge orders, their
+/// crossings at the resolution of the program's size instead of the
+/// distance's. At D/r = 10⁶ one f32 step of t is 0.125 for a unit scene:
+/// crossings of two leaves a hundredth apart would round to one t and look
+/// coincident, and the sliver between them (the rim of a nut's hole) would
+/// be lost; moved, they are ten thousand steps apart. A ray within four
+/// sizes of the centre is not moved.
+#[derive(Clone, Copy)]
+struct Frame {
+    /// The ray with its origin moved (or the ray itself).
+    ray: Ray,
+    /// The world t of the moved origin: t = t₀ + s for a local s.
+    t0: f32,
+    /// Whether the origin was moved.
+    moved: bool,
+}
+
+impl Frame {
+    fn new(ray: &Ray, bounds: &Bounds) -> Frame {
+        let stay = Frame {
+            ray: *ray,
+            t0: 0.0,
+            moved: false,
+        };
+        let (o, v) = (ray.origin(), ray.direction());
+        let c = (bounds.min + bounds.max) * 0.5;
+        let size = math::max_abs(bounds.max - bounds.min);
+        let t0 = (c - o).dot(v);
+        if !(size.is_finite() && t0.is_finite() && math::abs(t0) > 4.0 * size) {
+            return stay;
+        }
+        // On the exact line: the unit direction's low part r, times t₀,
+        // joins the error terms (|t₀·r| is about u·|t₀|: 0.1 at 10⁶, the
+        // whole of the sliver it must not lose).
+        let (o, w, r) = (
+            o.to_array(),
+            v.to_array(),
+            ray.direction_residual().to_array(),
+        );
+        let moved = [0, 1, 2].map(|j| {
+            let (p, pe) = math::two_product(t0, w[j]);
+            let (s, se) = math::two_sum(o[j], p);
+            s + ((se + pe) + t0 * r[j])
+        });
+        let origin = Vec3::from(moved);
+        if math::max_abs(origin) > MAX_COORD {
+            return stay;
+        }
+        Frame {
+            ray: Ray::with_unit_direction(origin, v),
+            t0,
+            moved: true,
+        }
+    }
+
+    /// The world range as local distances, widened by the rounding of the
+    /// conversion (γ₂ of |t| + |t₀|) so that no crossing inside the world
+    /// range is left out; each world t is checked again.
+    #[inline]
+    fn local(&self, range: Interval) -> Interval {
+        if !self.moved {
+            return range;
+        }
+        let end = |t: f32, side: f32| {
+            let s = t - self.t0;
+            s + side * (math::abs(t) + math::abs(self.t0)) * gamma(2)
+        };
+        Interval::new(end(range.min, -1.0), end(range.max, 1.0))
+    }
+
+    /// A local hit as a world hit: t converted, and the error bound grown
+    /// by the distance between `ray.at(t)` and the local ray's point at s,
+    /// both as computed: the two evaluations' roundings, the moved
+    /// origin's, and the conversion's, each within γ₄ of the magnitudes,
+    /// and the f32 line's turn from the exact one (3·2u·|t|: |r| ≤ 2u per
+    /// component, summed).
+    #[inline]
+    fn world(&self, ray: &Ray, h: Hit) -> Hit {
+        if !self.moved {
+            return h;
+        }
+        let t = self.t0 + h.t;
+        let spread = math::sum_abs(ray.origin())
+            + math::sum_abs(self.ray.origin())
+            + 2.0 * (math::abs(t) + math::abs(h.t));
+        // `ray.at(t)` is on the f32 line, which leaves the exact one by
+        // |t|·|r| at t (r below 2u per component).
+        let turn = 6.0 * math::UNIT_ROUNDOFF * math::abs(t);
+        Hit {
+            t,
+            error: h.error + spread * gamma(4) + turn,
+            ..h
+        }
+    }
+}
+
+/// The sink a moved frame hands the evaluator: each local span goes to
+/// world t and on to `out`, if it still meets the world range.
+struct WorldSpans<'s> {
+    frame: &'s Frame,
+    ray: &'s Ray,
+    range: Interval,
+    out: &'s mut dyn SpanSink,
+}
+
+impl SpanSink for WorldSpans<'_> {
+    fn clear(&mut self) {
+        self.out.clear();
+    }
+
+    fn push(&mut self, s: Span) -> Result<(), Full> {
+        let (enter, exit) = (
+            self.frame.world(self.ray, s.enter),
+            self.frame.world(self.ray, s.exit),
+        );
+        if !self.range.overlaps(enter.t, exit.t) {
+            return Ok(());
+        }
+        self.out.push(Span { enter, exit })
+    }
+}
+
 impl<const P: usize, const D: usize, const N: usize> Surface for Csg<'_, P, D, N> {
     /// The first boundary in `range`, by the single-hit evaluator: exact
     /// where the leaves are, O(height) memory, never out of capacity.
@@ -728,7 +885,19 @@ impl<const P: usize, const D: usize, const N: usize> Surface for Csg<'_, P, D, N
         if range.is_empty() {
             return None;
         }
-        self.walk(self.root(), ray, range).0
+        let frame = Frame::new(ray, &self.bounds());
+        let mut local = frame.local(range);
+        // The widened local range may hold boundaries before the world
+        // range: step past them (each step strictly past the last).
+        loop {
+            let h = self.walk(self.root(), &frame.ray, local).0?;
+            let hit = frame.world(ray, h);
+            if hit.t <= range.min {
+                local.min = h.t;
+                continue;
+            }
+            return (hit.t < range.max).then_some(hit);
+        }
     }
 
     /// The root's bound: leaves' bounds combined by the operators.
@@ -742,11 +911,7 @@ impl<const P: usize, const D: usize, const N: usize> Solid for Csg<'_, P, D, N> 
     /// (exact inside it; see the module's note on ends outside it).
     /// [`Full`] if a list of the evaluator (`N`) or `out` overflows.
     fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
-        if range.is_empty() {
-            out.clear();
-            return Ok(());
-        }
-        self.eval_spans(ray, range, true, out)
+        self.spans_with(ray, range, true, out)
     }
 }
 

@@ -16,7 +16,11 @@ pub const MAX_COORD: f32 = 1_099_511_627_776.0;
 ///
 /// The direction is normalised once, in [`Ray::new`], to within one unit
 /// roundoff of unit length (see [`math::unit_vector`]), so every intersector
-/// can take `t` to be the distance along the ray.
+/// can take `t` to be the distance along the ray. The direction as given
+/// is kept too (scaled by a power of two): its rounding to a unit vector
+/// turns the line by up to a unit roundoff, 0.1 at a distance of 10⁶, and
+/// what must resolve features that far away (a CSG program's slivers)
+/// recovers the exact line from it.
 ///
 /// ```
 /// use rayhit::{Ray, glam::Vec3};
@@ -28,6 +32,9 @@ pub const MAX_COORD: f32 = 1_099_511_627_776.0;
 pub struct Ray {
     origin: Vec3,
     direction: Vec3,
+    /// The direction as given, times a power of two that brings its
+    /// largest component into [1, 2): the exact line's direction.
+    given: Vec3,
 }
 
 /// Why [`Ray::new`] refused its input.
@@ -80,9 +87,53 @@ impl Ray {
             return Err(RayError::DirectionNotFinite);
         }
         match math::unit_vector::<B>(direction) {
-            Some(direction) => Ok(Ray { origin, direction }),
+            Some(unit) => Ok(Ray {
+                origin,
+                direction: unit,
+                given: direction * math::rescale_factor(math::max_abs(direction)),
+            }),
             None => Err(RayError::DirectionZero),
         }
+    }
+
+    /// The ray from `origin` along `direction`, taken as already unit (a
+    /// validated ray's), so that a ray moved along its own line keeps its
+    /// direction's bits. The caller keeps `origin` finite and within
+    /// [`MAX_COORD`].
+    #[inline]
+    pub(crate) fn with_unit_direction(origin: Vec3, direction: Vec3) -> Ray {
+        Ray {
+            origin,
+            direction,
+            given: direction,
+        }
+    }
+
+    /// The low part r of the exact unit direction: `direction() + r` is
+    /// the given direction divided by its length to within about 2u² (its
+    /// length as a pair, by error-free squares, sums and a Newton step;
+    /// each component's residual by an error-free product). About 40 flops:
+    /// for the few queries that need the exact line.
+    pub(crate) fn direction_residual(&self) -> Vec3 {
+        let (w, v) = (self.given.to_array(), self.direction.to_array());
+        // |w|² as a pair (s, e), its largest term in [1, 4).
+        let (s0, e0) = math::two_square(w[0]);
+        let (s1, e1) = math::two_square(w[1]);
+        let (s2, e2) = math::two_square(w[2]);
+        let (s, f0) = math::two_sum(s0, s1);
+        let (s, f1) = math::two_sum(s, s2);
+        let e = ((e0 + e1) + e2) + (f0 + f1);
+        // |w| = n + m: n = √s, m = (s − n² + e)/(2n), s − n² exact-ish
+        // (Sterbenz: n² is within a rounding of s).
+        let n = math::sqrt(s);
+        let (q, qe) = math::two_square(n);
+        let m = (((s - q) - qe) + e) / (2.0 * n);
+        // rⱼ = (wⱼ − vⱼ·(n + m))/n, with wⱼ − vⱼ·n exact (vⱼ·n is within a
+        // few roundings of wⱼ).
+        Vec3::from([0, 1, 2].map(|j| {
+            let (p, pe) = math::two_product(v[j], n);
+            (((w[j] - p) - pe) - v[j] * m) / n
+        }))
     }
 
     /// The origin.

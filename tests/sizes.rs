@@ -46,6 +46,10 @@ fn sizes() -> Vec<(&'static str, usize)> {
         ("PolyhedronHit", size_of::<PolyhedronHit>()),
         ("PolyhedronSpan", size_of::<PolyhedronSpan>()),
         ("PolyhedronError", size_of::<PolyhedronError>()),
+        ("Step", size_of::<Step<'static>>()),
+        ("Csg<16>", size_of::<Csg<'static, 16>>()),
+        ("Expr<16>", size_of::<Expr<'static, 16>>()),
+        ("CsgError", size_of::<CsgError>()),
         ("Libm", size_of::<Libm>()),
         ("Fast", size_of::<Fast>()),
     ]
