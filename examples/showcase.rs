@@ -24,13 +24,14 @@
 //! [`Triangle`]s sharing edges, a star-shaped sign (a concave [`Polygon`]
 //! owning its ten vertices), a second crate turned about the vertical (an
 //! [`OrientedBox`]: the unit cube through an [`rayhit::Instance`]), a cut
-//! gem (a [`ConvexPolyhedron`] of fourteen planes) and a one-sided wall (a
-//! [`Plane`]).
+//! gem (a [`ConvexPolyhedron`] of fourteen planes), two [`Csg`] parts (a
+//! nut: a hexagonal prism minus a 24-sided one; a block with a ball
+//! scooped out of it) and a one-sided wall (a [`Plane`]).
 
 use rayhit::glam::{vec3, Quat, Vec3};
 use rayhit::{
-    Aabb, ConvexPolyhedron, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray, Sphere, Surface,
-    Triangle,
+    Aabb, ConvexPolyhedron, Csg, Expr, Hit, Interval, OrientedBox, OwnedPolygon, Plane, Ray,
+    Sphere, Surface, Triangle,
 };
 use std::error::Error;
 use std::time::Instant;
@@ -84,6 +85,8 @@ enum Object {
     OrientedBox(OrientedBox),
     // Boxed: 480 bytes of planes would make every object that large.
     Polyhedron(Box<ConvexPolyhedron<14>>),
+    // Over leaves that live as long as the scene (leaked in `scene()`).
+    Csg(Box<Csg<'static, 3>>),
 }
 
 impl Object {
@@ -106,6 +109,9 @@ impl Object {
             (Object::OrientedBox(b), _) => b.closest_hit(ray, range),
             (Object::Polyhedron(p), Variant::Robust) => p.closest_hit(ray, range),
             (Object::Polyhedron(p), Variant::Naive) => p.closest_hit_naive(ray, range),
+            // CSG has no textbook numerics of its own (its leaves are
+            // robust): the single-hit evaluator on both panels.
+            (Object::Csg(c), _) => c.closest_hit(ray, range),
         }
     }
 
@@ -119,6 +125,7 @@ impl Object {
             (Object::Polygon(p), Variant::Robust) => p.any_hit(ray, range),
             (Object::OrientedBox(b), _) => b.any_hit(ray, range),
             (Object::Polyhedron(p), Variant::Robust) => p.any_hit(ray, range),
+            (Object::Csg(c), _) => c.any_hit(ray, range),
             (_, Variant::Naive) => self.closest_hit(ray, range, variant).is_some(),
         }
     }
@@ -171,6 +178,33 @@ impl From<ConvexPolyhedron<14>> for Object {
     fn from(polyhedron: ConvexPolyhedron<14>) -> Object {
         Object::Polyhedron(Box::new(polyhedron))
     }
+}
+
+impl From<Csg<'static, 3>> for Object {
+    /// Lets [`Scene::add`] take a CSG part as it is.
+    fn from(csg: Csg<'static, 3>) -> Object {
+        Object::Csg(Box::new(csg))
+    }
+}
+
+/// A solid that lives as long as the program: the scene's CSG leaves.
+fn keep<T: 'static>(solid: T) -> &'static T {
+    Box::leak(Box::new(solid))
+}
+
+/// A prism along y: the k-gon of apothem `a` about `centre` (one face
+/// normal along +x), between y = centre.y ± h, as half-spaces.
+fn prism(centre: Vec3, k: usize, a: f32, h: f32) -> Vec<[f32; 4]> {
+    let mut planes: Vec<[f32; 4]> = (0..k)
+        .map(|i| {
+            let angle = std::f32::consts::TAU * i as f32 / k as f32;
+            let n = vec3(angle.cos(), 0.0, angle.sin());
+            [n.x, n.y, n.z, -(n.dot(centre) + a)]
+        })
+        .collect();
+    planes.push([0.0, 1.0, 0.0, -(centre.y + h)]);
+    planes.push([0.0, -1.0, 0.0, centre.y - h]);
+    planes
 }
 
 /// The objects with their colors, and the direction towards the sun.
@@ -435,6 +469,23 @@ fn scene() -> Result<(Scene, Sphere), Box<dyn Error>> {
         planes.push([n.x, n.y, n.z, -(n.dot(gem) + cut)]);
     }
     scene.add(ConvexPolyhedron::<14>::from_planes(&planes)?, BLUE);
+    // A nut lying on the ground: a hexagonal prism minus a 24-sided one
+    // (rayhit has no cylinder yet) through it.
+    let nut = vec3(0.85, 0.14, 2.7);
+    let body = keep(ConvexPolyhedron::<8>::from_planes(&prism(
+        nut, 6, 0.3, 0.14,
+    ))?);
+    let hole = keep(ConvexPolyhedron::<26>::from_planes(&prism(
+        nut, 24, 0.15, 0.3,
+    ))?);
+    scene.add(Expr::leaf(body).difference(Expr::leaf(hole)).build()?, GREY);
+    // A block with a ball scooped out of its top.
+    let block = keep(Aabb::new(vec3(-1.1, 0.0, 2.3), vec3(-0.5, 0.5, 2.9))?);
+    let scoop = keep(Sphere::new(vec3(-0.8, 0.55, 2.6), 0.28)?);
+    scene.add(
+        Expr::leaf(block).difference(Expr::leaf(scoop)).build()?,
+        RED,
+    );
     scene.add(moon, MOON);
     Ok((scene, moon))
 }
