@@ -43,6 +43,25 @@
 //!    from the crossing's flag, so a grazing leaf (a span of zero length)
 //!    cannot desynchronise it.
 //!
+//! # The single-hit table, derived
+//!
+//! Kensler's formulation tabulates an action (return a's crossing, advance
+//! a, advance b, ...) for each operator and each pair of crossing kinds;
+//! published tables have errata. Here the actions follow from one rule on
+//! the operands' states just after t (inside or not), so there is no table
+//! to get wrong:
+//!
+//! | operator | inside the result when | no boundary can follow when |
+//! |---|---|---|
+//! | a ∪ b | a or b | an operand is inside with no crossing left |
+//! | a ∩ b | a and b | an operand is outside with no crossing left |
+//! | a − b | a and not b | a is outside, or b inside, with no crossing left |
+//!
+//! Each step advances the operand whose crossing is nearer (both, on a
+//! tie), reads its new state from its next query, and returns that t as a
+//! boundary if the result's state changed; the right column stops the walk
+//! early. The tests check it against the span evaluator ray by ray.
+//!
 //! # Spans outside the range
 //!
 //! A program asks its leaves for the spans that meet the query's range, so
@@ -923,6 +942,18 @@ impl<const P: usize, const D: usize, const N: usize> Solid for Csg<'_, P, D, N> 
 pub struct Expr<'a, const P: usize> {
     steps: heapless::Vec<Step<'a>, P>,
     overflow: bool,
+}
+
+#[cfg(feature = "defmt")]
+impl<const P: usize> defmt::Format for Expr<'_, P> {
+    fn format(&self, f: defmt::Formatter<'_>) {
+        defmt::write!(
+            f,
+            "Expr {{ steps: {=usize}, overflow: {=bool} }}",
+            self.steps.len(),
+            self.overflow
+        )
+    }
 }
 
 impl<'a, const P: usize> Expr<'a, P> {

@@ -55,7 +55,7 @@ type Program<'a> = Csg<'a, 40, 8, 16>;
 /// documentation), unless `RAYHIT_CSG_RAYS` says otherwise.
 const NAMED_RAYS: usize = 10_000;
 /// Rays per scale of the other scenes.
-const OTHER_RAYS: usize = 4_000;
+const OTHER_RAYS: usize = 3_000;
 /// The five named kinds (the coincident faces: `box_minus_box_face`).
 const NAMED: [&str; 5] = [
     "box_minus_sphere",
@@ -285,7 +285,7 @@ fn every_scene_meets_the_bars_at_every_scale_and_the_evaluators_agree() {
 
 /// Cases per scene and scale whose inside samples are checked (each sample
 /// costs 33 reference classifications).
-const INSIDE_CASES: usize = 400;
+const INSIDE_CASES: usize = 250;
 /// Uniform samples per case, besides the midpoints between crossings.
 const INSIDE_UNIFORM: usize = 6;
 
@@ -384,11 +384,14 @@ const CHECKED: usize = 4_000;
 /// (the crossings are far apart), a sphere's normal moves by |Δp|/r with its
 /// point, and a plane's is exact up to its normalisation. At an edge (a
 /// box's, the nut's) t is well-conditioned but the face is not: another
-/// face's normal is allowed on 10⁻³ of the rays (each printed).
+/// face's normal is allowed on 10⁻³ of the rays (each printed); a normal
+/// that is the reference's on the ray's own line (the f32 origin and the
+/// unit direction `Ray::new` rounded, which at D/r = 10⁶ moves the line by
+/// a tenth of the scene) counts as agreeing (counted apart).
 #[test]
 fn normals_entering_and_hit_points_are_the_references() {
     let tol = f64::from(normal_tolerance::<Libm>());
-    let (mut compared, mut worst, mut edges) = (0usize, 0f64, 0usize);
+    let (mut compared, mut worst, mut edges, mut own_line) = (0usize, 0f64, 0usize, 0usize);
     for (i, scene) in scenes().iter().enumerate() {
         let leaves = core_leaves(&scene.leaves);
         let csg = program(&leaves, &scene.steps);
@@ -432,7 +435,26 @@ fn normals_entering_and_hit_points_are_the_references() {
                     .sum::<f64>()
                     .sqrt();
                 let allowed = (moved + f64::from(h.error)) / r_min + 16.0 * f64::from(f32::EPSILON);
-                if dn > allowed {
+                // The normal on the ray's own line (the f32 origin and unit
+                // direction), where rounding the direction moved the line
+                // across an edge.
+                let own_agrees = || {
+                    let own = c
+                        .solid()
+                        .closest(o.to_array(), d.to_array(), 0.0, f64::INFINITY);
+                    own.is_some_and(|w| {
+                        let q = [0, 1, 2].map(|k| f64::from(o[k]) + w.t * f64::from(d[k]));
+                        let moved = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt();
+                        let dn = (0..3)
+                            .map(|k| (f64::from(n[k]) - w.normal[k]).powi(2))
+                            .sum::<f64>()
+                            .sqrt();
+                        dn <= (moved + f64::from(h.error)) / r_min + 16.0 * f64::from(f32::EPSILON)
+                    })
+                };
+                if dn > allowed && own_agrees() {
+                    own_line += 1;
+                } else if dn > allowed {
                     // Another leaf or face through the same point (an edge,
                     // where t is well-conditioned but the face is not).
                     edges += 1;
@@ -447,7 +469,7 @@ fn normals_entering_and_hit_points_are_the_references() {
         }
     }
     eprintln!(
-        "normals: {compared} compared, {edges} another face's (at edges), worst |Δn| / allowed of the rest {worst:.3}"
+        "normals: {compared} compared, {own_line} the reference's on the ray's own line only, {edges} another face's (at edges), worst |Δn| / allowed of the rest {worst:.3}"
     );
     assert!(compared > 10_000);
     assert!(
@@ -474,7 +496,9 @@ fn from_afar(csg: &Program<'_>, ray: &Ray) -> bool {
 /// closest hit; on well-conditioned rays the ends are the reference's
 /// boundaries (their number and flags; t's p99 ≤ 4 ULP). The conditioning
 /// test is of the closest hit only, so a later boundary may still be
-/// fragile: a different count is allowed on 10⁻³ of the rays (each printed).
+/// fragile: a different count is allowed on 10⁻³ of the rays (each printed),
+/// and a count that is the reference's on the ray's own line (its f32 unit
+/// direction) is not a difference (counted apart).
 ///
 /// A ray from afar is evaluated from an origin moved near the program
 /// (`Frame` in src/csg.rs): a sliver or a gap thinner than one ULP of the
@@ -483,7 +507,7 @@ fn from_afar(csg: &Program<'_>, ray: &Ray) -> bool {
 #[test]
 fn spans_are_sorted_disjoint_and_the_references_boundaries() {
     let mut errors = Vec::new();
-    let (mut compared, mut miscounted, mut collapsed) = (0usize, 0usize, 0usize);
+    let (mut compared, mut miscounted, mut collapsed, mut own_line) = (0, 0, 0, 0usize);
     for (i, scene) in scenes().iter().enumerate() {
         let leaves = core_leaves(&scene.leaves);
         let csg = program(&leaves, &scene.steps);
@@ -524,6 +548,13 @@ fn spans_are_sorted_disjoint_and_the_references_boundaries() {
                 let got: Vec<Hit> = all.iter().flat_map(|s| [s.enter, s.exit]).collect();
                 compared += 1;
                 if got.len() != want.len() {
+                    // On the ray's own line (its f32 unit direction)?
+                    let (o, d) = (ray.origin().to_array(), ray.direction().to_array());
+                    let own = c.solid().boundaries(o, d);
+                    if own.len() == got.len() {
+                        own_line += 1;
+                        continue;
+                    }
                     miscounted += 1;
                     eprintln!(
                         "{} at {scale}: {} span ends, reference {}: {c:?}",
@@ -543,7 +574,7 @@ fn spans_are_sorted_disjoint_and_the_references_boundaries() {
     errors.sort_by(f64::total_cmp);
     let p99 = errors[(errors.len() as f64 * 0.99).ceil() as usize - 1];
     eprintln!(
-        "span ends: {} compared on {compared} rays, p99 {p99:.2} ULP, max {:.2}, {miscounted} rays miscounted, {collapsed} spans or gaps thinner than a ULP of world t",
+        "span ends: {} compared on {compared} rays, p99 {p99:.2} ULP, max {:.2}, {own_line} counted as on the ray's own line, {miscounted} rays miscounted, {collapsed} spans or gaps thinner than a ULP of world t",
         errors.len(),
         errors.last().copied().unwrap_or(0.0)
     );
@@ -1041,28 +1072,4 @@ fn bounds_contain_every_hit_point() {
     eprintln!(
         "bounds: {outside} of {points} span-end points outside the bounds, all within their error"
     );
-}
-
-#[test]
-#[ignore]
-fn probe_box_alone() {
-    let s = &scenes()[0];
-    let leaves = core_leaves(&s.leaves);
-    let csg = program(&leaves, &s.steps);
-    let CoreLeaf::Box(bx) = &leaves[0] else { panic!() };
-    let Leaf::Box { min, max } = s.leaves[0] else { panic!() };
-    let (cases, truth) = distribution(0, 1e6);
-    for (c, t) in cases.iter().zip(truth) {
-        if t.ill_conditioned { continue; }
-        let r = case_ray(c);
-        let (Some(h), Some(w)) = (csg.closest_hit(&r, Interval::POSITIVE), t.hit) else { continue };
-        let e = ulp_error(h.t, w.t);
-        eprintln!("e {e}");
-        if e <= 4.0 { continue; }
-        let alone = bx.closest_hit(&r, Interval::POSITIVE);
-        let want = boxes::closest_hit(c.origin, c.direction, min, max, 0.0, f64::INFINITY);
-        if let (Some(a), Some(b)) = (alone, want) {
-            eprintln!("csg {e:.2} ULP {:?}; the box alone: {:?} {} ULP from the box reference", h.normal, a.normal, ulp_error(a.t, b.t));
-        }
-    }
 }

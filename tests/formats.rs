@@ -5,11 +5,11 @@
 
 use rayhit::math::{Fast, Libm};
 use rayhit::{
-    Aabb, AabbError, Bounds, Budget, ConvexPolyhedron, Exhausted, Full, Hit, Instance,
-    InstanceError, Interval, Kdop, KdopAxes, KdopError, KdopRay, MeshError, MeshHit, OrientedBox,
-    OwnedPolygon, Plane, PlaneError, Polygon, PolygonError, PolyhedronError, PolyhedronHit,
-    PolyhedronSpan, Ray, RayError, Slab, SlabError, Span, Spans, Sphere, SphereError, Triangle,
-    TriangleError, TriangleHit, TriangleMesh,
+    Aabb, AabbError, Bounds, Budget, ConvexPolyhedron, Csg, CsgError, Exhausted, Expr, Full, Hit,
+    Instance, InstanceError, Interval, Kdop, KdopAxes, KdopError, KdopRay, MeshError, MeshHit,
+    OrientedBox, OwnedPolygon, Plane, PlaneError, Polygon, PolygonError, PolyhedronError,
+    PolyhedronHit, PolyhedronSpan, Ray, RayError, Slab, SlabError, Span, Spans, Sphere,
+    SphereError, Step, Triangle, TriangleError, TriangleHit, TriangleMesh,
 };
 
 fn implements_format<T: defmt::Format + ?Sized>() {}
@@ -56,4 +56,8 @@ fn every_public_type_is_format() {
     implements_format::<PolyhedronHit>();
     implements_format::<PolyhedronSpan>();
     implements_format::<PolyhedronError>();
+    implements_format::<Step<'static>>();
+    implements_format::<Csg<'static, 4>>();
+    implements_format::<Expr<'static, 4>>();
+    implements_format::<CsgError>();
 }

@@ -8,26 +8,32 @@
 //! Bytes past the end read as zero. In order:
 //!
 //! 1. the scale s = 2^k, k in [−20, 40] (1 byte);
-//! 2. the pool: a count 1..=8 (1 byte), then per leaf a kind byte and its
-//!    parameters at scale s around a centre c in s·[−1, 1]³: a sphere, an
-//!    axis-aligned box, a half-space (a plane through c, its normal random
-//!    or, one time in two, made of zeros and powers of two), a slab, a
-//!    convex polyhedron of 4–8 planes (tetrahedron or cube directions,
-//!    jittered, plus random ones), an oriented box
+//! 2. the pool: a count 1..=8 (1 byte); a layout byte (one time in four,
+//!    a row: the leaves' centres 1.2·s apart along a random direction,
+//!    from s·[−1, 1]³, 12 + 12 bytes); then per leaf a kind byte and its
+//!    parameters at scale s, of size r = s·[0.05, 0.5], around a centre c
+//!    in s·[−1, 1]³ (or at its place in the row, jittered by 0.05·s): a
+//!    sphere, an axis-aligned box, a half-space (a plane through c, its
+//!    normal random or, one time in two, made of zeros and powers of
+//!    two), a slab, a convex polyhedron of 4–8 planes (tetrahedron or cube
+//!    directions, jittered, plus random ones), an oriented box
 //!    (`Instance::oriented_box`, a quaternion normalised in f64, half
 //!    extents in a ratio ≤ 4.3). A leaf its constructor refuses is left
 //!    out of the pool (an empty pool ends the case);
-//! 3. the program: a mode byte; raw (mode byte's low bits 0 mod 4) is a
-//!    count 0..=28 and one byte per step, `b % 7` in 0..=3 a leaf (pool
-//!    index `(b >> 3) % len`), 4, 5, 6 union, intersection, difference:
-//!    most such programs are malformed. Otherwise a random well-formed
-//!    tree of 1..=12 leaves (the split, the operator and the leaves from
-//!    the bytes), up to 23 steps;
+//! 3. the program: a mode byte. Raw ([`is_raw_mode`]): a count byte (255
+//!    the empty program, else 1..=28 steps) and one byte per step, `b % 7`
+//!    in 0..=3 a leaf (pool index `(b >> 3) % len`), 4, 5, 6 union,
+//!    intersection, difference: most such programs are malformed.
+//!    Otherwise a random well-formed tree of 1..=12 leaves (the split, the
+//!    operator, union one time in two, and the leaves from the bytes), up
+//!    to 23 steps;
 //! 4. the ray: a mode byte; raw ([`is_raw_mode`]) origin and direction f32
-//!    bits, or an origin near the scene (c of a leaf + 4s·[−1, 1]³, at a
-//!    leaf's anchor, or up to 2^10·s away) and a direction aimed at a
-//!    leaf's anchor (jittered by s/2), axis-aligned powers of two, random,
-//!    or aimed with one component zeroed;
+//!    bits; for a row, one time in two, down the row (from two steps
+//!    before its start, jittered by 0.02·s); else an origin at a leaf's
+//!    anchor + 4s·[−1, 1]³ or + s/4·[−1, 1]³, behind one anchor as seen
+//!    from another (a ray through both), or up to 2^10·s away, and a
+//!    direction aimed at a leaf's anchor (jittered by 0.1·s), axis-aligned
+//!    powers of two, random, or aimed with one component zeroed;
 //! 5. the t range ([`Bytes::range`]).
 //!
 //! # Invariants
@@ -44,16 +50,20 @@
 //!   the decoded range and on (0, +∞): `closest_hit` (single hit),
 //!   `closest_hit_spans` and `closest_hit_brute` agree bit for bit (t,
 //!   normal, error, entering); a hit is in range with finite t and error
-//!   and a unit normal; `Solid::spans` is sorted and regularised (no
-//!   zero-length or touching spans unless the root is a leaf), entering
-//!   at its entries and leaving at its exits, and its first end in range
-//!   is the hit; `inside_after` equals the span list's membership at
-//!   midpoints between consecutive leaf span ends in the range.
+//!   and a unit normal; `Solid::spans` is sorted, entering at its entries
+//!   and leaving at its exits, and regularised (no zero-length or
+//!   touching spans) unless the root is a leaf or the core may have moved
+//!   the ray's origin (a ray from afar: then local ends rounded to world t
+//!   may coincide), and its first end in range is the hit; `inside_after`
+//!   equals the span list's membership at the midpoints between its ends
+//!   (and the range's) at least 16 f32 steps apart.
 //! - **Capacity.** With the same program at `N` = 2 and 3: pruned
 //!   (`closest_hit_spans`) `Err(Full)` implies some subtree (every
-//!   subtree evaluated as its own program, `N` = 32) has more than `N`
-//!   spans; no subtree with more than `N` implies `Ok`; `Ok` equals the
-//!   `N` = 32 hit. Brute force: `Ok` equals the `N` = 32 brute hit, and
+//!   subtree evaluated as its own program, `N` = 32, on the range widened
+//!   by 2⁻²⁰ of its magnitudes, since the program evaluates on its local
+//!   range widened by γ₂) has more than `N` spans; no subtree with more
+//!   than `N` implies `Ok`; `Ok` equals the `N` = 32 hit. (Exactly when:
+//!   a subtree the pruning skips may hold more than `N` without `Full`.) Brute force: `Ok` equals the `N` = 32 brute hit, and
 //!   `Ok` at 2 implies `Ok` at 3. (The brute lists of subtrees the pruned
 //!   walk skips are not observable, so brute `Full` is not predicted.)
 //! - **Reference.** Over (0, +∞), on a valid ray, when the ray is
@@ -61,9 +71,11 @@
 //!   (of the reference line, [`Scene::leaf_crossings`]): with
 //!   U(t) = |t| + max|origin|, no crossing within 10⁻⁴·U of t = 0, no two
 //!   within 10⁻⁴·U of each other, none grazing (|n·d| < 0.05), no sphere
-//!   missed or touched by less than 10⁻⁴·U, and no plane of a plane leaf
-//!   within 10⁻⁴·U of the ray's origin or crossing points while nearly
-//!   parallel to it (|n·d| < 0.05). Then the single hit and
+//!   missed or touched by less than 10⁻⁴·U, no plane of a plane leaf or a
+//!   box within 10⁻⁴·U of the ray's origin, crossing points or the
+//!   reference hit while nearly parallel to it (|n·d| < 0.05), and no two
+//!   planes of one leaf crossed within 10⁻⁴·U of each other on the leaf
+//!   (an edge, or a nearly empty sliver). Then the single hit and
 //!   `Scene::closest` agree on hit/miss, entering, and t within
 //!   2⁻¹⁶·U(t) (see [`T_TOLERANCE`]); `inside_after` agrees with
 //!   `Scene::inside` at the midpoints between the crossings (t > 0).
@@ -183,11 +195,7 @@ fn leaf(b: &mut Bytes, s: f64, at: Option<[f64; 3]>) -> Option<(Made, Leaf, [f64
         0 => {
             let radius = r as f32;
             let made = Sphere::new(Vec3::from(c), radius).ok()?;
-            Some((
-                Made::Sphere(made),
-                Leaf::Sphere { centre: c, radius },
-                cf,
-            ))
+            Some((Made::Sphere(made), Leaf::Sphere { centre: c, radius }, cf))
         }
         1 => {
             let lo = position3([0, 1, 2].map(|i| cf[i] - r * (0.2 + b.unit())));
@@ -280,9 +288,8 @@ fn oriented_box_planes(b: &OrientedBox) -> Option<Vec<[f32; 4]>> {
     let m = b.linear();
     let a: [[f64; 3]; 3] = [0, 1, 2].map(|i| m.row(i).to_array().map(f64::from));
     let c = b.translation().to_array().map(f64::from);
-    let cof = |r0: usize, r1: usize, c0: usize, c1: usize| {
-        a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0]
-    };
+    let cof =
+        |r0: usize, r1: usize, c0: usize, c1: usize| a[r0][c0] * a[r1][c1] - a[r0][c1] * a[r1][c0];
     let det = a[0][0] * cof(1, 2, 1, 2) - a[0][1] * cof(1, 2, 0, 2) + a[0][2] * cof(1, 2, 0, 1);
     if !(det.abs() > 0.0 && det.is_finite()) {
         return None;
@@ -650,8 +657,7 @@ fn check_queries(
         for w in ends.windows(2).take(12) {
             let (a, b) = (f64::from(w[0]), f64::from(w[1]));
             let mid = ((a + b) / 2.0) as f32;
-            if b - a <= 16.0 * f32_spacing(a.abs().max(b.abs()).max(far)) || !range.contains(mid)
-            {
+            if b - a <= 16.0 * f32_spacing(a.abs().max(b.abs()).max(far)) || !range.contains(mid) {
                 continue;
             }
             let inside = csg.inside_after(ray, mid);
@@ -684,31 +690,32 @@ fn check_queries(
             .unwrap_or_else(|_| panic!("subtree full at 32 on {case:?} / {range:?}"));
         most = most.max(l.len());
     }
-    let check_tight = |n: usize, pruned: Result<Option<Hit>, Full>, brute_n: Result<Option<Hit>, Full>| {
-        match pruned {
-            Ok(h) => assert!(
-                same(h, spans),
-                "N = {n}: {h:?} vs N = 32: {spans:?} on {case:?} / {range:?}"
-            ),
-            Err(Full) => assert!(
-                most > n,
-                "N = {n} full but no subtree has more than {n} spans (most {most}) on \
+    let check_tight =
+        |n: usize, pruned: Result<Option<Hit>, Full>, brute_n: Result<Option<Hit>, Full>| {
+            match pruned {
+                Ok(h) => assert!(
+                    same(h, spans),
+                    "N = {n}: {h:?} vs N = 32: {spans:?} on {case:?} / {range:?}"
+                ),
+                Err(Full) => assert!(
+                    most > n,
+                    "N = {n} full but no subtree has more than {n} spans (most {most}) on \
                  {case:?} / {range:?}"
-            ),
-        }
-        if most <= n {
-            assert!(
-                pruned.is_ok(),
-                "N = {n}: Full with at most {most} spans per subtree on {case:?} / {range:?}"
-            );
-        }
-        if let Ok(h) = brute_n {
-            assert!(
-                same(h, brute),
-                "brute N = {n}: {h:?} vs N = 32: {brute:?} on {case:?} / {range:?}"
-            );
-        }
-    };
+                ),
+            }
+            if most <= n {
+                assert!(
+                    pruned.is_ok(),
+                    "N = {n}: Full with at most {most} spans per subtree on {case:?} / {range:?}"
+                );
+            }
+            if let Ok(h) = brute_n {
+                assert!(
+                    same(h, brute),
+                    "brute N = {n}: {h:?} vs N = 32: {brute:?} on {case:?} / {range:?}"
+                );
+            }
+        };
     let b2 = tight2.closest_hit_brute(ray, range);
     let b3 = tight3.closest_hit_brute(ray, range);
     check_tight(2, tight2.closest_hit_spans(ray, range), b2);
@@ -724,7 +731,10 @@ fn check_queries(
 /// about four sizes of the bounds from their centre); `None` otherwise.
 fn frame_t0(csg: &Big, ray: &Ray) -> Option<f64> {
     let b = csg.bounds();
-    let (lo, hi) = (b.min.to_array().map(f64::from), b.max.to_array().map(f64::from));
+    let (lo, hi) = (
+        b.min.to_array().map(f64::from),
+        b.max.to_array().map(f64::from),
+    );
     let size = (0..3).map(|i| hi[i] - lo[i]).fold(0.0, f64::max);
     let o = ray.origin().to_array().map(f64::from);
     let v = ray.direction().to_array().map(f64::from);
@@ -756,7 +766,12 @@ fn well_conditioned(case: &Case, crossings: &[LeafCrossing], t_end: f64) -> bool
     }
     // The points the answer depends on: the origin, the crossings ahead.
     let mut points: Vec<f64> = vec![0.0];
-    points.extend(crossings.iter().map(|c| c.t).filter(|&t| t > 0.0 && t <= t_end));
+    points.extend(
+        crossings
+            .iter()
+            .map(|c| c.t)
+            .filter(|&t| t > 0.0 && t <= t_end),
+    );
     if t_end.is_finite() {
         points.push(t_end);
     }
@@ -810,12 +825,7 @@ fn well_conditioned(case: &Case, crossings: &[LeafCrossing], t_end: f64) -> bool
 /// planes crossed within 10⁻⁴·U of each other where the crossings are on
 /// (or within 10⁻³·U of) the leaf: an edge, or a sliver that is nearly
 /// empty (whose crossings the reference's interval does not show).
-fn planes_clear(
-    planes: &[[f32; 4]],
-    ray: &RefRay,
-    points: &[f64],
-    u: impl Fn(f64) -> f64,
-) -> bool {
+fn planes_clear(planes: &[[f32; 4]], ray: &RefRay, points: &[f64], u: impl Fn(f64) -> f64) -> bool {
     let unit: Vec<([f64; 3], f64)> = planes
         .iter()
         .map(|pl| {
@@ -878,8 +888,6 @@ fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
         return;
     }
     let hit = csg.closest_hit(ray, Interval::POSITIVE);
-    stat(3);
-    if hit.is_some() { stat(4); }
     let o = f64::from(max_abs(case.origin));
     match (hit, reference) {
         (None, None) => {}
@@ -898,9 +906,9 @@ fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
                 h.entering
             );
         }
-        _ => panic!(
-            "rayhit {hit:?} vs reference {reference:?} on a well-conditioned ray: {case:?}"
-        ),
+        _ => {
+            panic!("rayhit {hit:?} vs reference {reference:?} on a well-conditioned ray: {case:?}")
+        }
     }
     // Inside tests between the crossings ahead.
     let mut ts: Vec<f64> = crossings.iter().map(|c| c.t).filter(|&t| t > 0.0).collect();
@@ -931,11 +939,9 @@ fn check(case: &Case, made: &[Made]) {
     let big: Option<Big> = check_build::<24, 16, 32>(case, ops, &steps);
     let tight2: Option<Tight2> = check_build::<24, 16, 2>(case, ops, &steps);
     let tight3: Option<Tight3> = check_build::<24, 16, 3>(case, ops, &steps);
-    if let Err(e) = predict(ops, 16, 4) { stat(match e { CsgError::Empty => 7, CsgError::TooManySteps{..} => 8, CsgError::MissingOperand{..} => 9, CsgError::Unfinished{..} => 10, CsgError::TooDeep{..} => 11 }); }
     let (Some(big), Some(tight2), Some(tight3)) = (big, tight2, tight3) else {
         return;
     };
-    stat(1);
     let Ok((first, _)) = predict(ops, 24, 16) else {
         unreachable!("built")
     };
@@ -948,9 +954,6 @@ fn check(case: &Case, made: &[Made]) {
     let Some(ray) = make_ray(case, case.origin, case.direction) else {
         return;
     };
-    stat(2);
-    if tight2.closest_hit_spans(&ray, case.range).is_err() { stat(5); }
-    if tight3.closest_hit_spans(&ray, case.range).is_err() { stat(6); }
     check_queries(case, &big, &tight2, &tight3, &subs, &ray, case.range);
     if !is_positive(case.range) {
         check_queries(
@@ -966,16 +969,7 @@ fn check(case: &Case, made: &[Made]) {
     check_reference(case, &big, &ray);
 }
 
-static STATS: [std::sync::atomic::AtomicUsize; 12] = [const { std::sync::atomic::AtomicUsize::new(0) }; 12];
-fn stat(i: usize) {
-    let n = STATS[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    if i == 0 && n % 20000 == 0 && std::env::var_os("CSG_STATS").is_some() {
-        eprintln!("STATS {:?}", STATS.iter().map(|a| a.load(std::sync::atomic::Ordering::Relaxed)).collect::<Vec<_>>());
-    }
-}
-
 fuzz_target!(|data: &[u8]| {
-    stat(0);
     if let Some((case, made)) = decode(data) {
         check(&case, &made);
     }
