@@ -165,6 +165,18 @@ impl core::fmt::Display for CsgError {
 
 impl core::error::Error for CsgError {}
 
+/// A boundary of a program and the leaf it lies on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct CsgHit {
+    /// The hit, its normal facing out of the program's solid (a subtracted
+    /// leaf's turned inside out).
+    pub hit: Hit,
+    /// The step index of the leaf whose surface the hit is on (a nested
+    /// program counts as one leaf).
+    pub leaf: usize,
+}
+
 /// "No step": the root's parent.
 const NONE: u16 = u16::MAX;
 
@@ -554,6 +566,30 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
         Ok(spans.first_hit(range))
     }
 
+    /// The first boundary in `range` and the leaf whose surface it is on,
+    /// by the single-hit evaluator ([`Surface::closest_hit`] is this hit).
+    pub fn closest_leaf_hit(&self, ray: &Ray, range: Interval) -> Option<CsgHit> {
+        if range.is_empty() {
+            return None;
+        }
+        let frame = Frame::new(ray, &self.bounds());
+        let mut local = frame.local(range);
+        // The widened local range may hold boundaries before the world
+        // range: step past them (each step strictly past the last).
+        loop {
+            let (h, leaf) = self.walk(self.root(), &frame.ray, local).0?;
+            let hit = frame.world(ray, h);
+            if hit.t <= range.min {
+                local.min = h.t;
+                continue;
+            }
+            return (hit.t < range.max).then_some(CsgHit {
+                hit,
+                leaf: usize::from(leaf),
+            });
+        }
+    }
+
     /// Whether the ray is inside the solid just after `t` (so a boundary
     /// at `t` counts as the side the ray goes on to), by the single-hit
     /// evaluator: O(height) memory, never [`Full`].
@@ -571,13 +607,16 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
     /// Subtree `j`'s first boundary in `range` and whether the ray is inside
     /// it just after `range.min`. Recursion depth: the subtree's height,
     /// below `P`.
-    fn walk(&self, j: usize, ray: &Ray, range: Interval) -> (Option<Hit>, bool) {
+    fn walk(&self, j: usize, ray: &Ray, range: Interval) -> (Option<(Hit, u16)>, bool) {
         if !self.reachable(j, ray, range) {
             return (None, false);
         }
         let Some(op) = self.operator(j) else {
             return match self.steps[j] {
-                Step::Leaf(solid) => leaf_walk(solid, ray, range),
+                Step::Leaf(solid) => {
+                    let (hit, inside) = leaf_walk(solid, ray, range);
+                    (hit.map(|h| (h, j as u16)), inside)
+                }
                 _ => (None, false),
             };
         };
@@ -592,9 +631,9 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
         loop {
             let t = match (ha, hb) {
                 (None, None) => return (None, start),
-                (Some(a), None) => a.t,
-                (None, Some(b)) => b.t,
-                (Some(a), Some(b)) => {
+                (Some((a, _)), None) => a.t,
+                (None, Some((b, _))) => b.t,
+                (Some((a, _)), Some((b, _))) => {
                     if b.t < a.t {
                         b.t
                     } else {
@@ -603,8 +642,8 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
                 }
             };
             let after = Interval::new(t, range.max);
-            let at_a = ha.filter(|h| h.t == t);
-            let at_b = hb.filter(|h| h.t == t);
+            let at_a = ha.filter(|(h, _)| h.t == t);
+            let at_b = hb.filter(|(h, _)| h.t == t);
             let (was_a, was_b) = (in_a, in_b);
             if at_a.is_some() {
                 (ha, in_a) = self.walk(left, ray, after);
@@ -656,14 +695,15 @@ fn leaf_walk(solid: &dyn Solid, ray: &Ray, range: Interval) -> (Option<Hit>, boo
 /// The boundary's hit where the result's state became `now`: the left
 /// operand's crossing if its state moved the same way as the result's,
 /// else the right operand's (turned inside out for a difference). Each
-/// operand is (state before, state after, its crossing at this t).
+/// operand is (state before, state after, its crossing at this t with what
+/// the evaluator carries along: the leaf, for the single-hit evaluator).
 #[inline]
-fn boundary(
+fn boundary<T: Copy>(
     op: Operator,
     now: bool,
-    (was_a, in_a, at_a): (bool, bool, Option<Hit>),
-    (was_b, in_b, at_b): (bool, bool, Option<Hit>),
-) -> Option<Hit> {
+    (was_a, in_a, at_a): (bool, bool, Option<(Hit, T)>),
+    (was_b, in_b, at_b): (bool, bool, Option<(Hit, T)>),
+) -> Option<(Hit, T)> {
     // The result rose (now) or fell (!now); a rose or fell with it; b moved
     // with it, except for a difference, where b moves against it.
     let a_with = was_a != in_a && in_a == now;
@@ -677,10 +717,15 @@ fn boundary(
         // result); kept total: any crossing at this t.
         (at_a.or(at_b), false)
     };
-    hit.map(|h| Hit {
-        normal: if flip { -h.normal } else { h.normal },
-        entering: now,
-        ..h
+    hit.map(|(h, tag)| {
+        (
+            Hit {
+                normal: if flip { -h.normal } else { h.normal },
+                entering: now,
+                ..h
+            },
+            tag,
+        )
     })
 }
 
@@ -752,14 +797,14 @@ fn merge(op: Operator, a: &[Span], b: &[Span], out: &mut dyn SpanSink) -> Result
             }
         };
         let (was_a, was_b) = (in_a, in_b);
-        let at_a = ca.take_at(t, &mut in_a);
-        let at_b = cb.take_at(t, &mut in_b);
+        let at_a = ca.take_at(t, &mut in_a).map(|h| (h, ()));
+        let at_b = cb.take_at(t, &mut in_b).map(|h| (h, ()));
         let now = op.apply(in_a, in_b);
         if now == inside {
             continue;
         }
         inside = now;
-        let Some(hit) = boundary(op, now, (was_a, in_a, at_a), (was_b, in_b, at_b)) else {
+        let Some((hit, ())) = boundary(op, now, (was_a, in_a, at_a), (was_b, in_b, at_b)) else {
             continue;
         };
         if now {
@@ -901,22 +946,7 @@ impl<const P: usize, const D: usize, const N: usize> Surface for Csg<'_, P, D, N
     /// The first boundary in `range`, by the single-hit evaluator: exact
     /// where the leaves are, O(height) memory, never out of capacity.
     fn closest_hit(&self, ray: &Ray, range: Interval) -> Option<Hit> {
-        if range.is_empty() {
-            return None;
-        }
-        let frame = Frame::new(ray, &self.bounds());
-        let mut local = frame.local(range);
-        // The widened local range may hold boundaries before the world
-        // range: step past them (each step strictly past the last).
-        loop {
-            let h = self.walk(self.root(), &frame.ray, local).0?;
-            let hit = frame.world(ray, h);
-            if hit.t <= range.min {
-                local.min = h.t;
-                continue;
-            }
-            return (hit.t < range.max).then_some(hit);
-        }
+        self.closest_leaf_hit(ray, range).map(|h| h.hit)
     }
 
     /// The root's bound: leaves' bounds combined by the operators.

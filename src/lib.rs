@@ -86,7 +86,7 @@ pub mod shapes;
 
 pub use budget::{Budget, Exhausted};
 #[cfg(feature = "csg")]
-pub use csg::{Csg, CsgError, Expr, Step};
+pub use csg::{Csg, CsgError, CsgHit, Expr, Step};
 pub use glam;
 pub use hit::{normal_tolerance, Full, Hit, Span, SpanSink, Spans};
 #[cfg(all(feature = "instance", feature = "box"))]

@@ -673,7 +673,7 @@ fn origins_inside_on_faces_edges_and_corners() {
     ];
     // On faces, edges and corners of the coincident scenes (dyadic: exact
     // in f32), and on the shared faces themselves.
-    let mut on = vec![
+    let on = [
         ("box_minus_box_face", [1.0, 0.0, 0.0]), // the notch's far face
         ("box_minus_box_face", [0.0, 0.0, 0.0]), // the notch's inner face
         ("box_minus_box_face", [0.0, 0.5, 1.0]), // a notch corner
@@ -687,12 +687,15 @@ fn origins_inside_on_faces_edges_and_corners() {
         ("box_minus_sphere", [1.0, 1.0, 1.0]),
         ("touching_spheres", [0.0, 0.0, 0.0]), // the touching point
     ];
-    on.extend(on.clone().into_iter().map(|(n, o)| {
-        let far: &'static str = Box::leak(format!("far_{n}").into_boxed_str());
-        (far, o)
-    }));
-    for (name, offset) in inside.iter().chain(&on) {
-        let o = at(name, *offset);
+    // The same points of the far scenes (the same offsets about FAR).
+    let far: Vec<(String, [f64; 3])> = on.iter().map(|(n, o)| (format!("far_{n}"), *o)).collect();
+    let all = inside
+        .iter()
+        .chain(&on)
+        .map(|(n, o)| (*n, *o))
+        .chain(far.iter().map(|(n, o)| (n.as_str(), *o)));
+    for (name, offset) in all {
+        let o = at(name, offset);
         for d in directions() {
             total += 1;
             compared += usize::from(check_hard(name, o, d));
@@ -822,9 +825,7 @@ fn huge_and_tiny_components() {
     check_custom(&huge, [0.3, 0.7, 100.0], [0.01, 0.02, -1.0], true);
     // From inside the box: out of its far side into the result.
     check_custom(&huge, [0.0, 0.0, 0.0], [0.0, 1.0, 0.0], true);
-    // The result's exit far away from inside the box... no: leaving the
-    // box enters the result, and that is the closest hit. Beyond the box:
-    // the ball's far side.
+    // Beyond the box, inside the ball: the ball's far side, 10⁶ away.
     check_custom(&huge, [5.0, 0.0, 0.0], [1.0, 0.0, 0.0], true);
 
     // A box minus a ball of the smallest radius, and a tiny box: both are

@@ -86,6 +86,21 @@ fn a_difference_flips_the_normals_of_what_it_subtracts() {
     let back = ray([1.5, 1.0, 1.0], [-1.0, 0.0, 0.0]);
     let h = answers(&minus, &back, Interval::POSITIVE).unwrap();
     assert_eq!((h.t, h.entering, h.normal), (0.5, true, Vec3::X));
+    // The leaf each boundary lies on: B (step 1) there, A (step 0) from
+    // outside on A's side.
+    assert_eq!(
+        minus
+            .closest_leaf_hit(&back, Interval::POSITIVE)
+            .map(|h| h.leaf),
+        Some(1)
+    );
+    let front = ray([-1.0, 1.0, 1.0], [1.0, 0.0, 0.0]);
+    assert_eq!(
+        minus
+            .closest_leaf_hit(&front, Interval::POSITIVE)
+            .map(|h| h.leaf),
+        Some(0)
+    );
 }
 
 #[test]

@@ -5,9 +5,9 @@
 
 use rayhit::math::{Fast, Libm};
 use rayhit::{
-    Aabb, AabbError, Bounds, Budget, ConvexPolyhedron, Csg, CsgError, Exhausted, Expr, Full, Hit,
-    Instance, InstanceError, Interval, Kdop, KdopAxes, KdopError, KdopRay, MeshError, MeshHit,
-    OrientedBox, OwnedPolygon, Plane, PlaneError, Polygon, PolygonError, PolyhedronError,
+    Aabb, AabbError, Bounds, Budget, ConvexPolyhedron, Csg, CsgError, CsgHit, Exhausted, Expr,
+    Full, Hit, Instance, InstanceError, Interval, Kdop, KdopAxes, KdopError, KdopRay, MeshError,
+    MeshHit, OrientedBox, OwnedPolygon, Plane, PlaneError, Polygon, PolygonError, PolyhedronError,
     PolyhedronHit, PolyhedronSpan, Ray, RayError, Slab, SlabError, Span, Spans, Sphere,
     SphereError, Step, Triangle, TriangleError, TriangleHit, TriangleMesh,
 };
@@ -60,4 +60,5 @@ fn every_public_type_is_format() {
     implements_format::<Csg<'static, 4>>();
     implements_format::<Expr<'static, 4>>();
     implements_format::<CsgError>();
+    implements_format::<CsgHit>();
 }

@@ -50,6 +50,7 @@ fn sizes() -> Vec<(&'static str, usize)> {
         ("Csg<16>", size_of::<Csg<'static, 16>>()),
         ("Expr<16>", size_of::<Expr<'static, 16>>()),
         ("CsgError", size_of::<CsgError>()),
+        ("CsgHit", size_of::<CsgHit>()),
         ("Libm", size_of::<Libm>()),
         ("Fast", size_of::<Fast>()),
     ]

@@ -34,7 +34,10 @@
 //!    from another (a ray through both), or up to 2^10·s away, and a
 //!    direction aimed at a leaf's anchor (jittered by 0.1·s), axis-aligned
 //!    powers of two, random, or aimed with one component zeroed;
-//! 5. the t range ([`Bytes::range`]).
+//! 5. the t range ([`Bytes::range`]);
+//! 6. the nesting: a byte, nothing one time in four, else the operator
+//!    and (1 byte) a pool leaf: the program is also the left operand of a
+//!    three-step program (a `Csg` as a `Solid`).
 //!
 //! # Invariants
 //!
@@ -79,6 +82,9 @@
 //!   `Scene::closest` agree on hit/miss, entering, and t within
 //!   2⁻¹⁶·U(t) (see [`T_TOLERANCE`]); `inside_after` agrees with
 //!   `Scene::inside` at the midpoints between the crossings (t > 0).
+//! - **Nesting.** The three-step program with the program as a leaf: its
+//!   three evaluators agree bit for bit, its hit is in range, and it agrees
+//!   with the reference of the inlined program as above.
 
 #![no_main]
 
@@ -161,6 +167,8 @@ struct Case {
     origin: [f32; 3],
     direction: [f32; 3],
     range: Interval,
+    /// The program nested as the left operand of `op` with a pool leaf.
+    nest: Option<(usize, Op)>,
 }
 
 fn add(a: [f64; 3], k: f64, b: [f64; 3]) -> [f64; 3] {
@@ -413,6 +421,13 @@ fn decode(data: &[u8]) -> Option<(Case, Vec<Made>)> {
         (origin, direction)
     };
     let range = b.range(s);
+    let nest = match b.choice(4) {
+        0 => None,
+        k => Some((
+            usize::from(b.byte()) % pool,
+            [Op::Union, Op::Intersection, Op::Difference][usize::from(k - 1)],
+        )),
+    };
     Some((
         Case {
             leaves,
@@ -421,6 +436,7 @@ fn decode(data: &[u8]) -> Option<(Case, Vec<Made>)> {
             origin,
             direction,
             range,
+            nest,
         },
         made,
     ))
@@ -744,7 +760,7 @@ fn frame_t0(csg: &Big, ray: &Ray) -> Option<f64> {
 }
 
 /// The cheap conditioning filter of the module documentation.
-fn well_conditioned(case: &Case, crossings: &[LeafCrossing], t_end: f64) -> bool {
+fn well_conditioned(case: &Case, program: &[Op], crossings: &[LeafCrossing], t_end: f64) -> bool {
     let Some(ray) = RefRay::from_f32(case.origin, case.direction) else {
         return false;
     };
@@ -775,8 +791,7 @@ fn well_conditioned(case: &Case, crossings: &[LeafCrossing], t_end: f64) -> bool
     if t_end.is_finite() {
         points.push(t_end);
     }
-    let used: Vec<usize> = case
-        .program
+    let used: Vec<usize> = program
         .iter()
         .filter_map(|op| match op {
             Op::Leaf(i) => Some(*i),
@@ -859,12 +874,19 @@ fn planes_clear(planes: &[[f32; 4]], ray: &RefRay, points: &[f64], u: impl Fn(f6
         .any(|w| w[1] - w[0] <= SEPARATION * u(w[0]).max(u(w[1])))
 }
 
-fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
+/// Agreement with the reference of `program` (its closest hit over
+/// (0, +∞) and `inside_after`), on a well-conditioned ray.
+fn check_reference(
+    case: &Case,
+    program: &[Op],
+    closest: impl Fn() -> Option<Hit>,
+    inside_after: impl Fn(f32) -> bool,
+    ray: &Ray,
+) {
     let scene = Scene {
         name: "fuzz",
         leaves: case.leaves.clone(),
-        steps: case
-            .program
+        steps: program
             .iter()
             .map(|op| match op {
                 Op::Leaf(i) => RefStep::Leaf(*i),
@@ -875,7 +897,7 @@ fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
             .collect(),
     };
     let used: Vec<bool> = (0..case.leaves.len())
-        .map(|i| case.program.contains(&Op::Leaf(i)))
+        .map(|i| program.contains(&Op::Leaf(i)))
         .collect();
     let crossings: Vec<LeafCrossing> = scene
         .leaf_crossings(case.origin, case.direction)
@@ -884,10 +906,10 @@ fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
         .collect();
     let reference = scene.closest(case.origin, case.direction, 0.0, f64::INFINITY);
     let t_end = reference.map_or(f64::INFINITY, |r| r.t);
-    if !well_conditioned(case, &crossings, t_end) {
+    if !well_conditioned(case, program, &crossings, t_end) {
         return;
     }
-    let hit = csg.closest_hit(ray, Interval::POSITIVE);
+    let hit = closest();
     let o = f64::from(max_abs(case.origin));
     match (hit, reference) {
         (None, None) => {}
@@ -896,7 +918,7 @@ fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
             assert!(
                 err <= T_TOLERANCE * (r.t.abs() + o) && h.entering == r.entering,
                 "rayhit {h:?} vs reference {r:?} (|Δt| = {err:e}) on a well-conditioned ray: \
-                 {case:?}"
+                 {program:?} on {case:?}"
             );
             let nd = f64::from(h.normal.dot(ray.direction()));
             assert!(
@@ -923,7 +945,7 @@ fn check_reference(case: &Case, csg: &Big, ray: &Ray) {
         if !(t32 > 0.0 && t32.is_finite()) {
             continue;
         }
-        let a = csg.inside_after(ray, t32);
+        let a = inside_after(t32);
         let b = scene.inside(case.origin, case.direction, f64::from(t32));
         assert_eq!(
             a, b,
@@ -966,7 +988,54 @@ fn check(case: &Case, made: &[Made]) {
             Interval::POSITIVE,
         );
     }
-    check_reference(case, &big, &ray);
+    check_reference(
+        case,
+        &case.program,
+        || big.closest_hit(&ray, Interval::POSITIVE),
+        |t| big.inside_after(&ray, t),
+        &ray,
+    );
+
+    // The program as the left operand of another: the nested `Solid`.
+    let Some((leaf, op)) = case.nest else {
+        return;
+    };
+    let outer_steps = [
+        Step::Leaf(&big),
+        Step::Leaf(made[leaf].solid()),
+        match op {
+            Op::Union => Step::Union,
+            Op::Intersection => Step::Intersection,
+            _ => Step::Difference,
+        },
+    ];
+    let outer = Csg::<'_, 3, 4, 32>::new(&outer_steps)
+        .unwrap_or_else(|e| panic!("nested program refused ({e:?}) on {case:?}"));
+    let mut program = case.program.clone();
+    program.extend([Op::Leaf(leaf), op]);
+    for range in [case.range, Interval::POSITIVE] {
+        let single = outer.closest_hit(&ray, range);
+        let spans = outer.closest_hit_spans(&ray, range);
+        let brute = outer.closest_hit_brute(&ray, range);
+        assert!(
+            matches!((spans, brute), (Ok(a), Ok(b)) if same(single, a) && same(single, b)),
+            "nested evaluators disagree: single {single:?}, spans {spans:?}, brute \
+             {brute:?}, on {program:?} / {range:?} / {case:?}"
+        );
+        if let Some(h) = single {
+            assert!(
+                range.min < h.t && h.t < range.max && h.t.is_finite(),
+                "nested hit t out of range: {h:?} on {program:?} / {range:?} / {case:?}"
+            );
+        }
+    }
+    check_reference(
+        case,
+        &program,
+        || outer.closest_hit(&ray, Interval::POSITIVE),
+        |t| outer.inside_after(&ray, t),
+        &ray,
+    );
 }
 
 fuzz_target!(|data: &[u8]| {
