@@ -463,13 +463,13 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
                     let op = self.operator(i).unwrap_or(Operator::Union);
                     let (a, b) = (slot[top - 2], slot[top - 1]);
                     if i == root {
-                        return merge(op, &lists[a], &lists[b], out);
+                        return merge(op, &lists[a], &lists[b], range, out);
                     }
                     let output = slot[top];
                     // Distinct slots: a permutation, and `top` < D by the
                     // depth checked at construction.
                     let (la, lb, result) = operands(&mut lists, a, b, output).ok_or(Full)?;
-                    merge(op, la, lb, result)?;
+                    merge(op, la, lb, range, result)?;
                     slot[top] = a;
                     slot[top - 2] = output;
                     slot[top - 1] = b;
@@ -776,9 +776,17 @@ impl<'s> Crossings<'s> {
 }
 
 /// a `op` b in one pass over both lists' crossings in order of t, writing
-/// the regularised result's spans (see the module's rule for coincident
-/// surfaces) to `out`. [`Full`] if `out` cannot take them.
-fn merge(op: Operator, a: &[Span], b: &[Span], out: &mut dyn SpanSink) -> Result<(), Full> {
+/// the regularised result's spans that meet `range` (see the module's rule
+/// for coincident surfaces) to `out`: a piece of the operands outside the
+/// range (a − b where b covers the range but not all of a) is no span of
+/// the query's. [`Full`] if `out` cannot take them.
+fn merge(
+    op: Operator,
+    a: &[Span],
+    b: &[Span],
+    range: Interval,
+    out: &mut dyn SpanSink,
+) -> Result<(), Full> {
     out.clear();
     let (mut ca, mut cb) = (Crossings::new(a), Crossings::new(b));
     let (mut in_a, mut in_b, mut inside) = (false, false, false);
@@ -810,7 +818,9 @@ fn merge(op: Operator, a: &[Span], b: &[Span], out: &mut dyn SpanSink) -> Result
         if now {
             entry = Some(hit);
         } else if let Some(enter) = entry.take() {
-            out.push(Span { enter, exit: hit })?;
+            if range.overlaps(enter.t, hit.t) {
+                out.push(Span { enter, exit: hit })?;
+            }
         }
     }
 }

@@ -272,3 +272,24 @@ fn the_evaluators_agree_on_random_rays() {
     }
     assert!(hits.iter().all(|&h| h > 1000), "{hits:?}");
 }
+
+/// A program's spans meet the range, so a program nested in another says
+/// "outside" where its pieces lie beyond the range (a fuzz finding: a − b
+/// left the piece of a before b's start, and the outer single-hit walk read
+/// the nested program as inside).
+#[test]
+fn regression_nested_program_spans_meet_the_range() {
+    let a = Sphere::new(Vec3::ZERO, 10.0).unwrap();
+    let b = Sphere::new(Vec3::new(2.0, 0.0, 0.0), 10.0).unwrap();
+    let c = Sphere::new(Vec3::ZERO, 1.0).unwrap();
+    let r = ray([0.0; 3], [1.0, 0.0, 0.0]);
+    let inner: Csg<'_, 3> = Expr::leaf(&a).difference(Expr::leaf(&b)).build().unwrap();
+    let mut spans = Spans::<4>::new();
+    inner.spans(&r, Interval::POSITIVE, &mut spans).unwrap();
+    assert!(spans.is_empty(), "{spans:?}");
+    assert_eq!(span_ts(&inner, &r), [(-10.0, -8.0)]);
+    let outer: Csg<'_, 3> = Expr::leaf(&inner).union(Expr::leaf(&c)).build().unwrap();
+    let h = answers(&outer, &r, Interval::POSITIVE).unwrap();
+    assert_eq!((h.t, h.entering), (1.0, false));
+    assert!(!outer.inside_after(&r, 5.0) && outer.inside_after(&r, 0.5));
+}

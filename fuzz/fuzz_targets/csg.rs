@@ -57,23 +57,29 @@
 //!   and leaving at its exits, and regularised (no zero-length or
 //!   touching spans) unless the root is a leaf or the core may have moved
 //!   the ray's origin (a ray from afar: then local ends rounded to world t
-//!   may coincide), and its first end in range is the hit; `inside_after`
-//!   equals the span list's membership at the midpoints between its ends
+//!   may coincide), every span meets the range (the `Solid` contract),
+//!   and its first end in range is the hit; `inside_after` equals the
+//!   span list's membership at the midpoints between its ends
 //!   (and the range's) at least 16 f32 steps apart.
 //! - **Capacity.** With the same program at `N` = 2 and 3: pruned
 //!   (`closest_hit_spans`) `Err(Full)` implies some subtree (every
 //!   subtree evaluated as its own program, `N` = 32, on the range widened
 //!   by 2⁻²⁰ of its magnitudes, since the program evaluates on its local
-//!   range widened by γ₂) has more than `N` spans; no subtree with more
-//!   than `N` implies `Ok`; `Ok` equals the `N` = 32 hit. (Exactly when:
-//!   a subtree the pruning skips may hold more than `N` without `Full`.) Brute force: `Ok` equals the `N` = 32 brute hit, and
-//!   `Ok` at 2 implies `Ok` at 3. (The brute lists of subtrees the pruned
-//!   walk skips are not observable, so brute `Full` is not predicted.)
+//!   range widened by γ₂) has more than `N` spans, and no subtree with
+//!   more than `N` implies `Ok`: both only when no program, the whole or
+//!   a subtree's, may move its frame (a moved root drops spans that miss
+//!   the world range, which its lists inside the whole program keep).
+//!   Not "exactly when": a subtree the pruning skips may hold more than
+//!   `N` without `Full`. `Ok` equals the `N` = 32 hit. Brute force: `Ok`
+//!   equals the `N` = 32 brute hit, and `Ok` at 2 implies `Ok` at 3 (the
+//!   brute lists of subtrees the pruned walk skips are not observable,
+//!   so brute `Full` is not predicted).
 //! - **Reference.** Over (0, +∞), on a valid ray, when the ray is
 //!   well-conditioned by a cheap filter over the used leaves' crossings
 //!   (of the reference line, [`Scene::leaf_crossings`]): with
-//!   U(t) = |t| + max|origin|, no crossing within 10⁻⁴·U of t = 0, no two
-//!   within 10⁻⁴·U of each other, none grazing (|n·d| < 0.05), no sphere
+//!   U(t) = |t| + max|origin| + s (the magnitudes rayhit's leaves
+//!   round), no crossing within 10⁻⁴·U of t = 0, no two within 10⁻⁴·U
+//!   of each other, none grazing (|n·d| < 0.05), no sphere
 //!   missed or touched by less than 10⁻⁴·U, no plane of a plane leaf or a
 //!   box within 10⁻⁴·U of the ray's origin, crossing points or the
 //!   reference hit while nearly parallel to it (|n·d| < 0.05), and no two
@@ -92,8 +98,8 @@ use libfuzzer_sys::fuzz_target;
 use rayhit::glam::{Quat, Vec3};
 use rayhit::math::Libm;
 use rayhit::{
-    normal_tolerance, Aabb, ConvexPolyhedron, Csg, CsgError, Expr, Full, Hit, Instance, Interval,
-    OrientedBox, Plane, Ray, Slab, Solid, Spans, Sphere, Step, Surface,
+    normal_tolerance, Aabb, Bounds, ConvexPolyhedron, Csg, CsgError, Expr, Full, Hit, Instance,
+    Interval, OrientedBox, Plane, Ray, Slab, Solid, Spans, Sphere, Step, Surface,
 };
 use rayhit_fuzz::{aim, is_positive, is_raw_mode, make_ray, max_abs, position, position3, Bytes};
 use rayhit_reference::csg::{Leaf, LeafCrossing, Scene, Step as RefStep};
@@ -115,7 +121,7 @@ type Tight3<'a> = Csg<'a, 24, 16, 3>;
 const SEPARATION: f64 = 1e-4;
 /// The cosine below which a crossing (or a nearly parallel plane) grazes.
 const GRAZING: f64 = 0.05;
-/// The allowed |t − t_ref|, relative to U(t) = |t| + max|origin|.
+/// The allowed |t − t_ref|, relative to U(t) = |t| + max|origin| + s.
 ///
 /// A CSG never computes a t of its own: every hit is one of its leaves'
 /// crossings, so a wrong choice (the CSG logic's failure) is off by at
@@ -159,6 +165,8 @@ impl Made {
 
 #[derive(Debug)]
 struct Case {
+    /// The scale s: the leaves' coordinates and sizes are about s.
+    scale: f64,
     leaves: Vec<Leaf>,
     /// Per leaf, a point inside it (or on it), to aim at.
     #[allow(dead_code)]
@@ -430,6 +438,7 @@ fn decode(data: &[u8]) -> Option<(Case, Vec<Made>)> {
     };
     Some((
         Case {
+            scale: s,
             leaves,
             anchors,
             program,
@@ -613,7 +622,7 @@ fn check_queries(
     // from afar, see the core's `Frame`) rounds its local span ends to
     // world t, which may make a short span or a short gap zero: strict
     // inequalities only where the frame cannot have moved.
-    let t0 = frame_t0(csg, ray);
+    let t0 = frame_t0(csg.bounds(), ray);
     let strict = t0.is_none() && !matches!(case.program.last(), Some(Op::Leaf(_)));
     let mut list = Spans::<32>::new();
     csg.spans(ray, range, &mut list)
@@ -627,6 +636,12 @@ fn check_queries(
         assert!(
             ok && sp.enter.entering && !sp.exit.entering,
             "span {k} {sp:?} malformed in {list:?} on {case:?} / {range:?}"
+        );
+        // `Solid::spans`' contract: spans that meet the range (a nested
+        // program's single-hit walk reads any span as "inside").
+        assert!(
+            range.is_empty() || range.overlaps(sp.enter.t, sp.exit.t),
+            "span {k} {sp:?} does not meet the range, in {list:?} on {case:?} / {range:?}"
         );
         if let Some(next) = list.get(k + 1) {
             let ok = if strict {
@@ -700,6 +715,7 @@ fn check_queries(
         )
     };
     let mut most = 0;
+    let same_frame = t0.is_none() && subs.iter().all(|sub| frame_t0(sub.bounds(), ray).is_none());
     for sub in subs {
         let mut l = Spans::<32>::new();
         sub.spans(ray, wide, &mut l)
@@ -708,18 +724,23 @@ fn check_queries(
     }
     let check_tight =
         |n: usize, pruned: Result<Option<Hit>, Full>, brute_n: Result<Option<Hit>, Full>| {
-            match pruned {
-                Ok(h) => assert!(
+            if let Ok(h) = pruned {
+                assert!(
                     same(h, spans),
                     "N = {n}: {h:?} vs N = 32: {spans:?} on {case:?} / {range:?}"
-                ),
-                Err(Full) => assert!(
+                );
+            }
+            // The counts are comparable only if no program moves its
+            // frame (a moved root drops the spans that miss the world
+            // range, which its lists inside the whole program keep).
+            if same_frame && pruned.is_err() {
+                assert!(
                     most > n,
                     "N = {n} full but no subtree has more than {n} spans (most {most}) on \
-                 {case:?} / {range:?}"
-                ),
+                     {case:?} / {range:?}"
+                );
             }
-            if most <= n {
+            if same_frame && most <= n {
                 assert!(
                     pruned.is_ok(),
                     "N = {n}: Full with at most {most} spans per subtree on {case:?} / {range:?}"
@@ -745,8 +766,7 @@ fn check_queries(
 /// The world t of the point nearest the centre of the program's bounds,
 /// if the core may evaluate in a moved frame (its origin farther than
 /// about four sizes of the bounds from their centre); `None` otherwise.
-fn frame_t0(csg: &Big, ray: &Ray) -> Option<f64> {
-    let b = csg.bounds();
+fn frame_t0(b: Bounds, ray: &Ray) -> Option<f64> {
     let (lo, hi) = (
         b.min.to_array().map(f64::from),
         b.max.to_array().map(f64::from),
@@ -764,7 +784,7 @@ fn well_conditioned(case: &Case, program: &[Op], crossings: &[LeafCrossing], t_e
     let Some(ray) = RefRay::from_f32(case.origin, case.direction) else {
         return false;
     };
-    let o = f64::from(max_abs(case.origin));
+    let o = f64::from(max_abs(case.origin)) + case.scale;
     let u = |t: f64| t.abs() + o;
     let mut ts: Vec<f64> = vec![0.0];
     for c in crossings {
@@ -910,7 +930,7 @@ fn check_reference(
         return;
     }
     let hit = closest();
-    let o = f64::from(max_abs(case.origin));
+    let o = f64::from(max_abs(case.origin)) + case.scale;
     match (hit, reference) {
         (None, None) => {}
         (Some(h), Some(r)) => {
@@ -949,7 +969,8 @@ fn check_reference(
         let b = scene.inside(case.origin, case.direction, f64::from(t32));
         assert_eq!(
             a, b,
-            "inside_after({t32:e}) = {a}, reference {b}, on a well-conditioned ray: {case:?}"
+            "inside_after({t32:e}) = {a}, reference {b}, on a well-conditioned ray: \
+             {program:?} on {case:?}"
         );
     }
 }
