@@ -101,6 +101,7 @@ impl Ray {
     /// direction's bits. The caller keeps `origin` finite and within
     /// [`MAX_COORD`].
     #[inline]
+    #[cfg_attr(not(feature = "csg"), allow(dead_code))]
     pub(crate) fn with_unit_direction(origin: Vec3, direction: Vec3) -> Ray {
         Ray {
             origin,
@@ -114,6 +115,7 @@ impl Ray {
     /// length as a pair, by error-free squares, sums and a Newton step;
     /// each component's residual by an error-free product). About 40 flops:
     /// for the few queries that need the exact line.
+    #[cfg_attr(not(feature = "csg"), allow(dead_code))]
     pub(crate) fn direction_residual(&self) -> Vec3 {
         let (w, v) = (self.given.to_array(), self.direction.to_array());
         // |w|² as a pair (s, e), its largest term in [1, 4).
