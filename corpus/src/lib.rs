@@ -57,6 +57,8 @@ mod rng;
 
 #[cfg(feature = "box")]
 pub mod boxes;
+#[cfg(feature = "csg")]
+pub mod csg;
 #[cfg(feature = "kdop")]
 pub mod kdop;
 #[cfg(feature = "mesh")]
@@ -85,6 +87,13 @@ pub const MIN_QUERIES: u32 = 1000;
 /// [`rayhit::Full`].
 pub const SPAN_CAPACITY: usize = 2;
 
+/// The capacity of the span list of an [`Answer::SpanList`]: a CSG
+/// program's spans. Twice the most that a ray of the corpus meets (2), so
+/// that a defect shows up in the digest rather than as [`rayhit::Full`];
+/// half the evaluator's own default lists (8), which would make every
+/// [`Answer`] 400 bytes.
+pub const SPAN_LIST_CAPACITY: usize = 4;
+
 /// What one query returned, whichever public query it was.
 ///
 /// One type for every variant, so that a family's variants are plain
@@ -109,6 +118,9 @@ pub enum Answer {
     Mesh(Option<(u32, Hit, [f32; 3])>),
     /// Every crossing of a mesh, in index order (`for_each_hit`).
     Crossings(Crossings),
+    /// A CSG program's `spans`, in a longer list: the list, or
+    /// [`rayhit::Full`] if it did not fit.
+    SpanList(Result<Spans<SPAN_LIST_CAPACITY>, rayhit::Full>),
 }
 
 /// The capacity of [`Crossings`]: the faces of the corpus's largest mesh
@@ -149,6 +161,8 @@ impl Answer {
             Answer::Interval(interval) => interval.is_some(),
             Answer::Mesh(hit) => hit.is_some(),
             Answer::Crossings(c) => c.count > 0,
+            Answer::SpanList(Ok(spans)) => !spans.is_empty(),
+            Answer::SpanList(Err(_)) => true,
         }
     }
 }
@@ -231,6 +245,16 @@ impl Digest {
                     self.word(*triangle);
                     self.word(t.to_bits());
                     self.word(u32::from(*entering));
+                }
+            }
+            Answer::SpanList(Err(_)) => self.word(0x70),
+            Answer::SpanList(Ok(spans)) => {
+                self.word(0x71);
+                // At most SPAN_LIST_CAPACITY, so the cast cannot truncate.
+                self.word(spans.len() as u32);
+                for span in spans.iter() {
+                    self.hit(&span.enter);
+                    self.hit(&span.exit);
                 }
             }
         }
@@ -342,6 +366,8 @@ pub fn visit(visitor: &mut impl Visitor) {
     visitor.family(&polyhedron::FAMILY);
     #[cfg(feature = "oriented_box")]
     visitor.family(&oriented_box::FAMILY);
+    #[cfg(feature = "csg")]
+    visitor.family(&csg::FAMILY);
 }
 
 /// Calls `f(family, variant, summary)` for every variant of every enabled

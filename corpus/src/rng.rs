@@ -15,7 +15,8 @@
         feature = "mesh",
         feature = "polygon",
         feature = "polyhedron",
-        feature = "oriented_box"
+        feature = "oriented_box",
+        feature = "csg"
     )),
     allow(dead_code)
 )]

@@ -7,6 +7,7 @@
 use rayhit::glam::Vec3;
 use rayhit::{Hit, Interval, Spans, Surface};
 use rayhit_corpus::boxes;
+use rayhit_corpus::csg;
 use rayhit_corpus::kdop::{self, AXES};
 use rayhit_corpus::mesh::{self, INDICES, MESHES};
 use rayhit_corpus::oriented_box;
@@ -47,7 +48,8 @@ fn every_family_has_enough_queries_and_unique_variant_names() {
                 "{}: duplicate variant",
                 family.name
             );
-            for required in ["robust", "any_hit"] {
+            // A CSG program's closest hit is its single-hit evaluator's.
+            for required in [closest_variant(family.name), "any_hit"] {
                 assert!(
                     family.variant(required).is_some(),
                     "{}: no {required}",
@@ -71,9 +73,19 @@ fn every_family_has_enough_queries_and_unique_variant_names() {
             "mesh",
             "polygon",
             "polyhedron",
-            "oriented_box"
+            "oriented_box",
+            "csg"
         ]
     );
+}
+
+/// The name of a family's default closest-hit query.
+fn closest_variant(family: &str) -> &'static str {
+    if family == "csg" {
+        "single_hit"
+    } else {
+        "robust"
+    }
 }
 
 #[test]
@@ -102,6 +114,11 @@ fn the_corpus_and_its_digests_are_reproducible() {
         assert_eq!(polygon::query(i), polygon::query(i));
         assert_eq!(polyhedron::query(i), polyhedron::query(i));
         assert_eq!(oriented_box::query(i), oriented_box::query(i));
+        let (a, b) = (csg::query(i), csg::query(i));
+        assert_eq!(
+            (a.kind, a.scene, a.ray, a.range),
+            (b.kind, b.scene, b.ray, b.range)
+        );
     }
     // Different variants answer differently somewhere (the digest is not
     // blind to the answers), and the two textbook sphere forms, which are
@@ -192,6 +209,8 @@ fn the_digest_changes_when_any_bit_of_any_answer_changes() {
         Answer::Interval(Some((0.0, 0.0))),
         Answer::Mesh(None),
         Answer::Crossings(Crossings::default()),
+        Answer::SpanList(Ok(Spans::new())),
+        Answer::SpanList(Err(rayhit::Full)),
     ];
     for (i, a) in tags.iter().enumerate() {
         for b in &tags[i + 1..] {
@@ -388,9 +407,16 @@ fn the_default_queries_agree_with_each_other() {
     struct Agree;
     impl Visitor for Agree {
         fn family<Q>(&mut self, family: &Family<Q>) {
-            let [robust, any] = ["robust", "any_hit"].map(|n| family.variant(n).unwrap());
-            // Triangles are surfaces, not solids: no spans.
-            let spans = family.variant("spans");
+            let [robust, any] =
+                [closest_variant(family.name), "any_hit"].map(|n| family.variant(n).unwrap());
+            // Triangles are surfaces, not solids: no spans. A CSG program's
+            // `spans` is its span evaluator's closest hit; its list is
+            // `span_list`.
+            let spans = if family.name == "csg" {
+                family.variant("span_list")
+            } else {
+                family.variant("spans")
+            };
             for (i, q) in family.queries().enumerate() {
                 let answer = (robust.run)(&q);
                 assert_eq!(
@@ -408,12 +434,18 @@ fn the_default_queries_agree_with_each_other() {
                     other => panic!("robust answered {other:?}"),
                 };
                 let Some(spans) = spans else { continue };
-                if let Answer::Spans(Ok(list)) = (spans.run)(&q) {
-                    if let Some(hit) = closest {
-                        assert!(list.contains(hit.t), "{} {i}", family.name);
+                match (spans.run)(&q) {
+                    Answer::Spans(Ok(list)) => {
+                        if let Some(hit) = closest {
+                            assert!(list.contains(hit.t), "{} {i}", family.name);
+                        }
                     }
-                } else {
-                    panic!("{} {i}: spans did not fit", family.name);
+                    Answer::SpanList(Ok(list)) => {
+                        if let Some(hit) = closest {
+                            assert!(list.contains(hit.t), "{} {i}", family.name);
+                        }
+                    }
+                    _ => panic!("{} {i}: spans did not fit", family.name),
                 }
             }
         }
@@ -661,4 +693,75 @@ fn polygon_queries_cover_every_kind_and_hit_inside() {
     // plane; the watertight triangles of its fan miss it too).
     assert!(aimed_hits * 100 >= aimed * 98, "{aimed_hits} of {aimed}");
     assert!((150..400).contains(&one_sided), "{one_sided}");
+}
+
+#[test]
+fn csg_queries_cover_every_scene_and_kind_and_the_evaluators_agree() {
+    for scene in &csg::SCENES {
+        let program = csg::program(scene);
+        assert_eq!(program.steps().len(), scene.steps.len(), "{}", scene.name);
+        for step in scene.steps {
+            if let rayhit::Step::Leaf(leaf) = step {
+                assert!(leaf.bounds().min.is_finite(), "{}: {step:?}", scene.name);
+            }
+        }
+    }
+    let variant = |n: &str| csg::FAMILY.variant(n).unwrap();
+    let [single, spans, brute, any, list] =
+        ["single_hit", "spans", "brute", "any_hit", "span_list"].map(variant);
+    let mut counts = std::collections::BTreeMap::new();
+    let (mut longest, mut parallel_hits) = (0, 0);
+    for (i, q) in csg::FAMILY.queries().enumerate() {
+        *counts.entry((q.scene, q.kind)).or_insert(0) += 1;
+        let Answer::Closest(hit) = (single.run)(&q) else {
+            panic!("{i}: single_hit answered otherwise");
+        };
+        // No program overflows its lists: the span evaluators answer, and
+        // answer the single-hit evaluator's hit, bit for bit.
+        for v in [spans, brute] {
+            match (v.run)(&q) {
+                Answer::Closest(h) => assert_eq!(
+                    h.map(|h| (
+                        h.t.to_bits(),
+                        h.normal.to_array().map(f32::to_bits),
+                        h.entering
+                    )),
+                    hit.map(|h| (
+                        h.t.to_bits(),
+                        h.normal.to_array().map(f32::to_bits),
+                        h.entering
+                    )),
+                    "{i} {}: {q:?}",
+                    v.name
+                ),
+                other => panic!("{i} {}: {other:?}", v.name),
+            }
+        }
+        assert_eq!((any.run)(&q).is_hit(), hit.is_some(), "{i}: {q:?}");
+        let Answer::SpanList(Ok(l)) = (list.run)(&q) else {
+            panic!("{i}: the span list did not fit: {q:?}");
+        };
+        longest = longest.max(l.len());
+        // Aimed at a point inside, or starting at one: a hit.
+        if matches!(q.kind, "aimed" | "inside") {
+            assert!(hit.is_some(), "{i}: {q:?}");
+        }
+        if q.kind != "parallel" {
+            assert_ne!(q.ray.direction(), Vec3::Z, "{q:?}");
+        }
+        parallel_hits += usize::from(q.kind == "parallel" && hit.is_some());
+    }
+    assert_eq!(
+        counts.len(),
+        csg::SCENES.len() * csg::KINDS.len(),
+        "{counts:?}"
+    );
+    assert!(counts.values().all(|&n| n == 64), "{counts:?}");
+    // Some rays meet the solid more than once; none fills the list.
+    assert!(
+        (2..rayhit_corpus::SPAN_LIST_CAPACITY).contains(&longest),
+        "{longest}"
+    );
+    // Parallel rays at the faces' levels hit or miss: both, in quantity.
+    assert!((64..240).contains(&parallel_hits), "{parallel_hits}");
 }

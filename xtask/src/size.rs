@@ -20,7 +20,7 @@ const TARGETS: [&str; 3] = [
 
 /// Feature sets of the probe, by the name the CSV gives them. `hw-sqrt` is
 /// built only for the hard-float target, the one where it changes anything.
-const SETS: [(&str, &str); 11] = [
+const SETS: [(&str, &str); 13] = [
     ("sphere", "sphere"),
     ("sphere,hw-sqrt", "sphere,hw-sqrt"),
     ("sphere,plane", "sphere,plane"),
@@ -31,6 +31,8 @@ const SETS: [(&str, &str); 11] = [
     ("polygon", "polygon"),
     ("polyhedron", "polyhedron"),
     ("oriented_box", "oriented_box"),
+    ("csg,sphere", "csg,sphere"),
+    ("csg,box,sphere", "csg,box,sphere"),
     ("default", "rayhit-default"),
 ];
 

@@ -14,8 +14,10 @@ use rayhit_corpus::Answer;
 const PAINT: u32 = 0xdead_beef;
 
 /// How far below the stack pointer to paint: more than any query here uses
-/// (a few hundred bytes), and little enough for the micro:bit's 16 KiB.
-const DEPTH: usize = 2048;
+/// (a few hundred bytes, but about 2.3 KiB for a CSG program's span
+/// evaluator with its default lists), and little enough for the
+/// micro:bit's 16 KiB.
+const DEPTH: usize = 4096;
 
 extern "C" {
     /// cortex-m-rt's start of the (unused) heap: the end of `.bss` and

@@ -37,7 +37,8 @@ fn main() -> ! {
     feature = "kdop",
     feature = "polygon",
     feature = "polyhedron",
-    feature = "oriented_box"
+    feature = "oriented_box",
+    feature = "csg"
 )))]
 fn probe(v: &[f32; 13]) {
     black_box(v);
@@ -52,7 +53,8 @@ fn probe(v: &[f32; 13]) {
     feature = "kdop",
     feature = "polygon",
     feature = "polyhedron",
-    feature = "oriented_box"
+    feature = "oriented_box",
+    feature = "csg"
 ))]
 fn probe(v: &[f32; 13]) {
     #[cfg(any(
@@ -63,7 +65,8 @@ fn probe(v: &[f32; 13]) {
         feature = "slab",
         feature = "polygon",
         feature = "polyhedron",
-        feature = "oriented_box"
+        feature = "oriented_box",
+        feature = "csg"
     ))]
     use rayhit::Surface;
     use rayhit::{glam::Vec3, Interval, Ray};
@@ -164,6 +167,27 @@ fn probe(v: &[f32; 13]) {
             consume(obox.closest_hit(&ray, Interval::POSITIVE));
         }
     }
+    #[cfg(all(feature = "csg", feature = "sphere"))]
+    {
+        // A ball-shaped bite out of the cube [−1, 1]³ (or, without `box`,
+        // out of the unit ball), built and asked its closest hit: the
+        // single-hit evaluator, with the default capacities.
+        let (one, zero) = (v[9], v[6]);
+        let centre = Vec3::new(v[6], v[7], v[8]);
+        #[cfg(feature = "box")]
+        let body = rayhit::Aabb::new(centre - Vec3::splat(one), centre + Vec3::splat(one));
+        #[cfg(not(feature = "box"))]
+        let body = rayhit::Sphere::new(centre, one);
+        let bite = rayhit::Sphere::new(centre + Vec3::new(zero, zero, one), one * 0.5);
+        if let (Ok(body), Ok(bite)) = (body, bite) {
+            let part: Result<rayhit::Csg<'_, 4>, _> = rayhit::Expr::leaf(&body)
+                .difference(rayhit::Expr::leaf(&bite))
+                .build();
+            if let Ok(part) = part {
+                consume(part.closest_hit(&ray, Interval::POSITIVE));
+            }
+        }
+    }
 }
 
 /// Every field of the hit, as a firmware would use it, one scalar at a time
@@ -176,7 +200,8 @@ fn probe(v: &[f32; 13]) {
     feature = "slab",
     feature = "polygon",
     feature = "polyhedron",
-    feature = "oriented_box"
+    feature = "oriented_box",
+    feature = "csg"
 ))]
 fn consume(hit: Option<rayhit::Hit>) {
     if let Some(hit) = hit {
