@@ -886,15 +886,14 @@ pub unsafe extern "C" fn rh_polyhedron_intersect(
             if !(4..=RH_MAX_POLYHEDRON_PLANES).contains(&count) || seal(record) != record.seal {
                 return Err(RH_ERR_POLYHEDRON_NOT_BUILT);
             }
-            let mut planes = [[0.0f32; 4]; RH_MAX_POLYHEDRON_PLANES];
-            for (slot, p) in planes.iter_mut().zip(&record.planes) {
-                *slot = [p.a, p.b, p.c, p.d];
-            }
+            // SAFETY: the record's own array, `count` of its 32 planes
+            // (checked above), read in place as `[f32; 4]`, `rh_plane`'s
+            // layout (asserted in record.rs): no copy on the query's stack.
+            let planes: &[[f32; 4]] = unsafe { slice_of(record.planes.as_ptr(), count) };
             let bounds = rayhit::Bounds {
                 min: record.bounds.min.into(),
                 max: record.bounds.max.into(),
             };
-            let planes = planes.get(..count).unwrap_or(&[]);
             let p = Polyhedron::from_planes_and_bounds(planes, bounds)?;
             Ok(p.closest_face_hit(&ray, range).map(|h| {
                 // At most `RH_MAX_POLYHEDRON_PLANES` faces.
