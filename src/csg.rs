@@ -4,7 +4,8 @@
 //! A [`Csg`] is a postfix sequence of [`Step`]s (slides 18–20 of the
 //! notes: the tree walked leaves first), each leaf a `&dyn` [`Solid`] of
 //! any type (a sphere, an [`Instance`](crate::Instance) of a box, another
-//! `Csg`). [`Expr`] builds one in the order it reads:
+//! `Csg`), asked for its spans through [`Solid::spans_dyn`]. [`Expr`]
+//! builds one in the order it reads:
 //! `Expr::leaf(&cube).difference(Expr::leaf(&hole))`. Construction
 //! validates the program once (arity, the stack depth, the capacity) and
 //! computes a conservative bound for every subtree.
@@ -25,13 +26,15 @@
 //!
 //! # Two evaluators
 //!
-//! 1. **Spans** ([`Solid::spans`], [`Csg::closest_hit_spans`]): the postfix
-//!    walk on a stack of `D` span lists of `N` spans each (`D·(48·N + 4)`
-//!    bytes on a 32-bit target), merging the top two lists in one linear
-//!    pass at each operator; the root's merge writes to the caller's list. A list that would
-//!    overflow is the error [`Full`], never a truncation. It skips every
-//!    subtree whose bound the ray misses, and the right side of an
-//!    intersection or a difference whose left side is empty.
+//! 1. **Spans** ([`Solid::spans`], [`Csg::closest_hit_spans`], and
+//!    [`Surface::any_hit`], which falls back to the single-hit evaluator
+//!    on [`Full`]): the postfix walk on a stack of `D` span lists of `N`
+//!    spans each (`D·(48·N + 4)` bytes on a 32-bit target), merging the
+//!    top two lists in one linear pass at each operator; the root's merge
+//!    writes to the caller's list. A list that would overflow is the error
+//!    [`Full`], never a truncation. It skips every subtree whose bound the
+//!    ray misses, and the right side of an intersection or a difference
+//!    whose left side is empty.
 //! 2. **Single hit** ([`Surface::closest_hit`]): in the manner of Kensler's
 //!    single-hit CSG, each subtree answers only its first boundary after t
 //!    and whether the ray is inside just after t; an operator advances the
@@ -414,12 +417,12 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
     /// The program's spans that meet `range` into `out`, with the bounds
     /// and the empty-left rule skipping what they can (`prune`), or every
     /// step evaluated (the report's `brute`).
-    fn eval_spans(
+    fn eval_spans<S: SpanSink + ?Sized>(
         &self,
         ray: &Ray,
         range: Interval,
         prune: bool,
-        out: &mut dyn SpanSink,
+        out: &mut S,
     ) -> Result<(), Full> {
         let root = self.root();
         if let Step::Leaf(solid) = self.steps[root] {
@@ -427,7 +430,7 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
                 out.clear();
                 return Ok(());
             }
-            return solid.spans(ray, range, out);
+            return solid.spans_dyn(ray, range, &mut DynSink(out));
         }
         // D physical lists; `slot[k]` is the list at stack position k, so
         // that a merge's output takes the freed operands' place by an index
@@ -453,7 +456,7 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
                             end
                         }
                         None => {
-                            solid.spans(ray, range, &mut lists[slot[top]])?;
+                            solid.spans_dyn(ray, range, &mut lists[slot[top]])?;
                             top += 1;
                             i
                         }
@@ -532,13 +535,16 @@ impl<'a, const P: usize, const D: usize, const N: usize> Csg<'a, P, D, N> {
     }
 
     /// The spans that meet `range` (world t), evaluated in the ray's
-    /// frame ([`Frame`]).
-    fn spans_with(
+    /// frame ([`Frame`]). Not inlined: in a caller that then moves its
+    /// list (`spans(..).map(|()| out)`) the inlined evaluator cost one more
+    /// copy of the list (+150 instructions a query on the M4F).
+    #[inline(never)]
+    fn spans_with<S: SpanSink + ?Sized>(
         &self,
         ray: &Ray,
         range: Interval,
         prune: bool,
-        out: &mut dyn SpanSink,
+        out: &mut S,
     ) -> Result<(), Full> {
         if range.is_empty() {
             out.clear();
@@ -683,7 +689,7 @@ fn leaf_walk(solid: &dyn Solid, ray: &Ray, range: Interval) -> (Option<Hit>, boo
             // both cover it; `Full` would mean a solid whose spans and
             // closest hit disagree, and is read as inside (the spans say
             // the ray is in something there).
-            let inside = match solid.spans(ray, range, &mut one) {
+            let inside = match solid.spans_dyn(ray, range, &mut one) {
                 Ok(()) => !one.is_empty(),
                 Err(Full) => true,
             };
@@ -780,12 +786,12 @@ impl<'s> Crossings<'s> {
 /// for coincident surfaces) to `out`: a piece of the operands outside the
 /// range (a − b where b covers the range but not all of a) is no span of
 /// the query's. [`Full`] if `out` cannot take them.
-fn merge(
+fn merge<S: SpanSink + ?Sized>(
     op: Operator,
     a: &[Span],
     b: &[Span],
     range: Interval,
-    out: &mut dyn SpanSink,
+    out: &mut S,
 ) -> Result<(), Full> {
     out.clear();
     let (mut ca, mut cb) = (Crossings::new(a), Crossings::new(b));
@@ -928,14 +934,14 @@ impl Frame {
 
 /// The sink a moved frame hands the evaluator: each local span goes to
 /// world t and on to `out`, if it still meets the world range.
-struct WorldSpans<'s> {
+struct WorldSpans<'s, S: ?Sized> {
     frame: &'s Frame,
     ray: &'s Ray,
     range: Interval,
-    out: &'s mut dyn SpanSink,
+    out: &'s mut S,
 }
 
-impl SpanSink for WorldSpans<'_> {
+impl<S: SpanSink + ?Sized> SpanSink for WorldSpans<'_, S> {
     fn clear(&mut self) {
         self.out.clear();
     }
@@ -952,11 +958,36 @@ impl SpanSink for WorldSpans<'_> {
     }
 }
 
+/// A generic sink as a sized one, so that it coerces to `&mut dyn
+/// SpanSink` for a leaf's [`Solid::spans_dyn`].
+struct DynSink<'s, S: ?Sized>(&'s mut S);
+
+impl<S: SpanSink + ?Sized> SpanSink for DynSink<'_, S> {
+    #[inline]
+    fn clear(&mut self) {
+        self.0.clear();
+    }
+
+    #[inline]
+    fn push(&mut self, span: Span) -> Result<(), Full> {
+        self.0.push(span)
+    }
+}
+
 impl<const P: usize, const D: usize, const N: usize> Surface for Csg<'_, P, D, N> {
     /// The first boundary in `range`, by the single-hit evaluator: exact
     /// where the leaves are, O(height) memory, never out of capacity.
     fn closest_hit(&self, ray: &Ray, range: Interval) -> Option<Hit> {
         self.closest_leaf_hit(ray, range).map(|h| h.hit)
+    }
+
+    /// The span evaluator (a third of the single-hit walk's cost on the
+    /// M4F), or the single-hit one, which agrees, if a list is [`Full`].
+    fn any_hit(&self, ray: &Ray, range: Interval) -> bool {
+        match self.closest_hit_spans(ray, range) {
+            Ok(hit) => hit.is_some(),
+            Err(Full) => self.closest_hit(ray, range).is_some(),
+        }
     }
 
     /// The root's bound: leaves' bounds combined by the operators.
@@ -969,8 +1000,17 @@ impl<const P: usize, const D: usize, const N: usize> Solid for Csg<'_, P, D, N> 
     /// The span evaluator's result: the program's spans meeting `range`
     /// (exact inside it; see the module's note on ends outside it).
     /// [`Full`] if a list of the evaluator (`N`) or `out` overflows.
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         self.spans_with(ray, range, true, out)
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 

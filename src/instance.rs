@@ -761,7 +761,12 @@ impl<S: Solid> Solid for Instance<S> {
     /// normal and bound, as the object writes them; spans that no longer
     /// meet `range` after the conversion's rounding are dropped. Returns
     /// [`Full`] if `out` cannot take the spans that remain.
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<K: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut K,
+    ) -> Result<(), Full> {
         out.clear();
         if !(range.min < range.max) {
             return Ok(());
@@ -783,21 +788,26 @@ impl<S: Solid> Solid for Instance<S> {
         self.shape
             .spans(&object, Self::object_range(range, len, start), &mut world)
     }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
+    }
 }
 
 /// The sink an instance hands its object: each object span goes to world t
-/// and on to `out` as it is written, so no second list is needed.
-struct WorldSpans<'a, S> {
+/// and on to `out` as it is written, so no second list is needed. Generic
+/// over `out`'s type, so that the object's pushes inline.
+struct WorldSpans<'a, S, K: ?Sized> {
     instance: &'a Instance<S>,
     ray: &'a Ray,
     object: &'a Ray,
     len: f32,
     start: f32,
     range: Interval,
-    out: &'a mut dyn SpanSink,
+    out: &'a mut K,
 }
 
-impl<S> SpanSink for WorldSpans<'_, S> {
+impl<S, K: SpanSink + ?Sized> SpanSink for WorldSpans<'_, S, K> {
     fn clear(&mut self) {
         self.out.clear();
     }

@@ -30,13 +30,28 @@ pub trait Surface {
 /// built on.
 ///
 /// The trait is object-safe: a CSG program holds its leaves as
-/// `&dyn Solid`, whatever their types.
+/// `&dyn Solid`, whatever their types, and calls
+/// [`spans_dyn`](Self::spans_dyn) on them. A caller that knows the type
+/// calls [`spans`](Self::spans), generic over the sink, so that the pushes
+/// are direct calls the compiler can inline.
 pub trait Solid: Surface {
     /// Clears `out` and writes the sorted, disjoint spans of the whole line
     /// that meet `range` (their ends are not clipped to it), in order.
     /// Returns [`Full`] if `out` cannot take them all (a [`Spans<N>`](crate::Spans)
     /// holds N).
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full>;
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full>
+    where
+        Self: Sized;
+
+    /// [`spans`](Self::spans) through a `&mut dyn SpanSink`, callable on a
+    /// `&dyn Solid` (a CSG program's leaves); each implementation forwards
+    /// to `spans`.
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full>;
 }
 
 /// An axis-aligned box `min ≤ p ≤ max`; components may be infinite.

@@ -205,6 +205,8 @@ fn full_lists_are_errors_and_the_single_hit_evaluator_needs_none() {
         small.closest_hit(&r, Interval::POSITIVE).map(|h| h.t),
         Some(1.0)
     );
+    // `any_hit` runs the span evaluator and, on `Full`, the single-hit one.
+    assert!(small.any_hit(&r, Interval::POSITIVE));
     // N = 5: the intermediates fit, and the root writes to the caller's
     // list, which must hold six.
     let roomy: Csg<'_, 16, 3, 5> = e.build().unwrap();
@@ -221,6 +223,19 @@ fn full_lists_are_errors_and_the_single_hit_evaluator_needs_none() {
         small.closest_hit_spans(&r, later).map(|h| h.map(|h| h.t)),
         Ok(Some(6.0))
     );
+
+    // The union cut by a ball the ray misses (its bound the ray meets, so
+    // nothing is pruned): the union's list overflows, and the fallback
+    // answers no hit.
+    let ball = Sphere::new(Vec3::new(5.0, 1.3, 1.3), 1.0).unwrap();
+    let cut: Csg<'_, 16, 3, 4> = e.clone().intersection(Expr::leaf(&ball)).build().unwrap();
+    assert_eq!(cut.closest_hit_spans(&r, Interval::POSITIVE), Err(Full));
+    assert_eq!(cut.closest_hit(&r, Interval::POSITIVE), None);
+    assert!(!cut.any_hit(&r, Interval::POSITIVE));
+    // With room for the union's six spans, the span evaluator agrees.
+    let wide: Csg<'_, 16, 3, 6> = e.intersection(Expr::leaf(&ball)).build().unwrap();
+    assert_eq!(wide.closest_hit_spans(&r, Interval::POSITIVE), Ok(None));
+    assert!(!wide.any_hit(&r, Interval::POSITIVE));
 }
 
 /// A box minus a ball, a lens and a three-level tree agree three ways on

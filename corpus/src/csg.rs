@@ -107,7 +107,12 @@ impl Surface for Leaf {
 }
 
 impl Solid for Leaf {
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         match self {
             Leaf::Ball(..) => match self.ball() {
                 Some(s) => s.spans(ray, range, out),
@@ -124,6 +129,10 @@ impl Solid for Leaf {
                 }
             },
         }
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 

@@ -638,7 +638,12 @@ impl Solid for Aabb {
     /// (step 6 for both ends), if the conservative slab interval is not
     /// empty and meets `range`. If rounding puts the exit before the entry
     /// (a ray through an edge), the span has zero length at the entry.
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         out.clear();
         let Some(s) = self.slabs(ray, range) else {
             return Ok(());
@@ -653,6 +658,10 @@ impl Solid for Aabb {
             enter: self.hit_at(ray, t0, s.near_axis, true),
             exit: self.hit_at(ray, t1, s.far_axis, false),
         })
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 

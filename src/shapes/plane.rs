@@ -329,7 +329,12 @@ impl Solid for Plane {
     /// The half-space N·p + d ≤ 0 along the ray: [t, +∞) if the ray enters it,
     /// (−∞, t] if it leaves, the whole line if the ray is parallel and starts
     /// inside (or on the plane), nothing if parallel and outside.
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         out.clear();
         let (crossing, vo) = self.crossing::<DefaultBackend>(ray);
         let (enter, exit) = match crossing {
@@ -351,6 +356,10 @@ impl Solid for Plane {
             return Ok(());
         }
         out.push(Span { enter, exit })
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 

@@ -1524,7 +1524,12 @@ impl<const N: usize> Surface for ConvexPolyhedron<N> {
 
 impl<const N: usize> Solid for ConvexPolyhedron<N> {
     /// At most one span, [`ConvexPolyhedron::span`]'s.
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         out.clear();
         match self.span(ray, range) {
             Some(s) => out.push(Span {
@@ -1533,6 +1538,10 @@ impl<const N: usize> Solid for ConvexPolyhedron<N> {
             }),
             None => Ok(()),
         }
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 

@@ -230,12 +230,21 @@ impl Solid for Slab {
     /// At most one span: between the two faces' crossings, or the whole
     /// line for a ray parallel to the faces whose origin lies between them
     /// (ends at ±∞ with no error).
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         out.clear();
         match self.span(ray) {
             Some(s) if range.overlaps(s.enter.t, s.exit.t) => out.push(s),
             _ => Ok(()),
         }
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 

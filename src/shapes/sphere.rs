@@ -339,7 +339,12 @@ impl Surface for Sphere {
 impl Solid for Sphere {
     /// At most one span, [t0, t1], from the robust roots; a tangent ray gives
     /// a span of zero length.
-    fn spans(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+    fn spans<S: SpanSink + ?Sized>(
+        &self,
+        ray: &Ray,
+        range: Interval,
+        out: &mut S,
+    ) -> Result<(), Full> {
         out.clear();
         let Some((t0, t1)) = self.roots::<DefaultBackend>(ray, range.min >= 0.0) else {
             return Ok(());
@@ -351,6 +356,10 @@ impl Solid for Sphere {
             enter: self.hit_at::<DefaultBackend>(ray, t0, true),
             exit: self.hit_at::<DefaultBackend>(ray, t1, false),
         })
+    }
+
+    fn spans_dyn(&self, ray: &Ray, range: Interval, out: &mut dyn SpanSink) -> Result<(), Full> {
+        self.spans(ray, range, out)
     }
 }
 
