@@ -39,9 +39,9 @@ use std::time::{Duration, Instant};
 const PEERS: [&str; 1] = ["parry3d"];
 
 /// Longest a QEMU run may take: a guard against a hung image, not a
-/// budget. The M0 image runs about 2.5·10¹¹ instructions (each query is
-/// timed R = 257 times; the polyhedron family is 30 % of it, the mesh and
-/// the slab 13 % each): eight minutes of CPU time, fifteen on two cores
+/// budget. The M0 image is the longest: each query is timed R = 69 times
+/// (at `-icount shift=2`), the CSG and polyhedron families most of it,
+/// about three minutes of CPU time, and several times that on two cores
 /// shared with other builds.
 const QEMU_TIMEOUT: Duration = Duration::from_secs(1800);
 
@@ -1147,7 +1147,7 @@ mod tests {
             assert_eq!(args.first().map(String::as_str), Some("qemu-system-arm"));
             assert_eq!(args.last().map(String::as_str), Some("-kernel"));
             assert!(
-                args.windows(2).any(|w| w == ["-icount", "shift=0"]),
+                args.windows(2).any(|w| w == ["-icount", "shift=2"]),
                 "{args:?}"
             );
         }

@@ -1,10 +1,10 @@
 //! Instructions per query, counted exactly with SysTick.
 //!
-//! Under `qemu-system-arm -icount shift=0` every instruction advances the
-//! virtual clock by one nanosecond, so SysTick, clocked by the core clock,
-//! ticks once every P instructions: P = 40 on mps2-an386 (25 MHz), 80 on
-//! lm3s6965evb (12.5 MHz after reset), 62.5 on microbit (16 MHz). The
-//! firmware does not take P on trust: [`Clock::start`] measures it against
+//! Under `qemu-system-arm -icount shift=2` every instruction advances the
+//! virtual clock by 4 ns, so SysTick, clocked by the core clock, ticks once
+//! every P instructions: P = 10 on mps2-an386 (25 MHz), 20 on lm3s6965evb
+//! (12.5 MHz after reset), 15.625 on microbit (16 MHz). The firmware does
+//! not take P on trust: [`Clock::start`] measures it against
 //! `cortex_m::asm::delay`, whose loop is two instructions an iteration.
 //!
 //! One SysTick reading only places an instant within a tick, so a count N
@@ -16,7 +16,9 @@
 //! difference of the two counts is exactly R·q for the query's q
 //! instructions, and the readings give it to within 2P⁺, so they give q to
 //! within 2P⁺/R. With R > 4P⁺ that is below ½, and rounding gives q
-//! exactly: R = 161 on mps2-an386, 321 on lm3s6965evb, 257 on microbit.
+//! exactly: R = 41 on mps2-an386, 81 on lm3s6965evb, 69 on microbit. (The
+//! shift sets P, and so R and the time a run takes: at shift 0, P and R
+//! are four times these, for the same counts.)
 //! The figure counts the query's own instructions (its call, its body, the
 //! store of its answer) less the empty query's call and store.
 //!
