@@ -132,6 +132,50 @@
 #define RH_SHAPE_PAYLOAD_WORDS 12
 
 /**
+ * The family of CSG programs, for `rh_family_available`. A program is not
+ * a record: `rh_csg_intersect` takes its steps and its shapes by pointer,
+ * and an `rh_shape` with this tag is `RH_ERR_UNKNOWN_TAG`.
+ */
+#define RH_FAMILY_CSG 9
+
+/**
+ * The most steps of one CSG program: 32 (up to 16 leaves and their 15
+ * operators, with one step to spare for a program whose leaf count is
+ * refused first).
+ */
+#define RH_MAX_CSG_STEPS 32
+
+/**
+ * The most leaf steps of one CSG program: 16. A call holds each leaf's
+ * validated solid on its stack (at most 148 bytes each, an oriented box),
+ * which with the program and its subtree bounds makes about 5 KiB of stack
+ * for a call at capacity.
+ */
+#define RH_MAX_CSG_LEAVES 16
+
+/**
+ * Step `op`: push the solid of `shapes[leaf]`. Tag 0 is no step, so a
+ * zero-filled step is refused (`RH_ERR_CSG_UNKNOWN_STEP`).
+ */
+#define RH_CSG_LEAF 1
+
+/**
+ * Step `op`: pop b, then a, and push a ∪ b (inside either).
+ */
+#define RH_CSG_UNION 2
+
+/**
+ * Step `op`: pop b, then a, and push a ∩ b (inside both).
+ */
+#define RH_CSG_INTERSECTION 3
+
+/**
+ * Step `op`: pop b, then a, and push a − b (inside a, outside b; b's
+ * surfaces are hit from its inside, their normals turned inward).
+ */
+#define RH_CSG_DIFFERENCE 4
+
+/**
  * The result of every call. `RH_OK` and `RH_MISS` are answers; every other
  * value is an error, and a call that returns one has written nothing.
  *
@@ -139,7 +183,7 @@
  * own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
  * family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes,
  * 112 slabs, 128 oriented boxes, 144 polygons, 160 polyhedra, 176
- * meshes; later families take the next blocks). Each value of a family's
+ * meshes, 192 CSG programs; later families take the next blocks). Each value of a family's
  * block is one of rayhit's typed constructor errors for that family (a
  * mesh's triangles give the triangle block's).
  *
@@ -471,6 +515,40 @@ enum rh_status
    * The mesh's vertex count exceeds `RH_MAX_MESH_VERTICES`.
    */
   RH_ERR_MESH_TOO_MANY_VERTICES = 177,
+  /**
+   * A CSG program with no steps (`step_count` is 0).
+   */
+  RH_ERR_CSG_EMPTY = 192,
+  /**
+   * A CSG program of more steps than `RH_MAX_CSG_STEPS`.
+   */
+  RH_ERR_CSG_TOO_MANY_STEPS = 193,
+  /**
+   * A step whose `op` is none of the `RH_CSG_*` values, or an operator
+   * step whose `leaf` is not 0 (reserved).
+   */
+  RH_ERR_CSG_UNKNOWN_STEP = 194,
+  /**
+   * A leaf step names a shape index not below `shape_count`.
+   */
+  RH_ERR_CSG_LEAF_OUT_OF_RANGE = 195,
+  /**
+   * A program of more leaf steps than `RH_MAX_CSG_LEAVES`.
+   */
+  RH_ERR_CSG_TOO_MANY_LEAVES = 196,
+  /**
+   * A leaf step names a record that bounds no solid: a triangle, or a
+   * plane with `RH_FLAG_ONE_SIDED` (a culled face has no inside).
+   */
+  RH_ERR_CSG_NOT_A_SOLID = 197,
+  /**
+   * An operator step finds fewer than two results before it.
+   */
+  RH_ERR_CSG_MISSING_OPERAND = 198,
+  /**
+   * The steps leave more than one result: operators are missing.
+   */
+  RH_ERR_CSG_UNFINISHED = 199,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -832,6 +910,26 @@ typedef struct rh_polyhedron {
    */
   struct rh_box bounds;
 } rh_polyhedron;
+
+/**
+ * One step of a CSG program: an operator (`leaf` must then be 0), or a
+ * leaf naming a shape record by its index in the call's `shapes` array.
+ *
+ * A leaf's record must bound a solid: a sphere, a box, a slab, an
+ * oriented box, or a plane (its half-space `a*x + b*y + c*z + d <= 0`)
+ * without `RH_FLAG_ONE_SIDED`. Records may be named by several leaves.
+ */
+typedef struct rh_csg_step {
+  /**
+   * `RH_CSG_LEAF`, `RH_CSG_UNION`, `RH_CSG_INTERSECTION` or
+   * `RH_CSG_DIFFERENCE`.
+   */
+  uint32_t op;
+  /**
+   * For `RH_CSG_LEAF`, the index of its record in `shapes`; else 0.
+   */
+  uint32_t leaf;
+} rh_csg_step;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1210,7 +1308,8 @@ rh_status rh_shape_check(const struct rh_shape *shape);
 
 /**
  * Whether this build of the library holds the family of shapes `tag`
- * (`RH_SHAPE_SPHERE`, ..., `RH_FAMILY_POLYGON`, `RH_FAMILY_POLYHEDRON`;
+ * (`RH_SHAPE_SPHERE`, ..., `RH_FAMILY_POLYGON`, `RH_FAMILY_POLYHEDRON`,
+ * `RH_FAMILY_CSG`;
  * meshes are `RH_SHAPE_TRIANGLE`'s): false for an unknown tag, or for a family left
  * out by the library's cargo features, whose records and calls then answer
  * `RH_ERR_NOT_COMPILED_IN`.
@@ -1223,6 +1322,76 @@ bool rh_family_available(uint32_t tag);
  * value that is none. Never NULL; a static NUL-terminated string.
  */
 const char *rh_status_name(uint32_t status);
+
+/**
+ * The closest boundary of the CSG program `steps[0 .. step_count)` over
+ * the records `shapes[0 .. shape_count)` crossed by `ray` within the open
+ * range (`t_min`, `t_max`).
+ *
+ * Returns `RH_OK` and writes `*out_hit`, `RH_MISS` if the ray crosses no
+ * boundary of the solid strictly inside the range, or the first error, in
+ * this order:
+ *
+ * 1. the pointers in parameter order, NULL then misaligned (`shapes` may
+ *    be NULL only when `shape_count` is 0);
+ * 2. `shape_count` above `RH_MAX_SHAPES` (`RH_ERR_TOO_MANY_SHAPES`);
+ *    `step_count` 0 (`RH_ERR_CSG_EMPTY`) or above `RH_MAX_CSG_STEPS`
+ *    (`RH_ERR_CSG_TOO_MANY_STEPS`);
+ * 3. the range; the ray; `RH_ERR_NOT_COMPILED_IN` (a library built
+ *    without CSG);
+ * 4. each record in index order, as `rh_intersect` checks them (every
+ *    record, named by a leaf or not);
+ * 5. each step in order: `RH_ERR_CSG_UNKNOWN_STEP`, then for a leaf
+ *    `RH_ERR_CSG_LEAF_OUT_OF_RANGE`, `RH_ERR_CSG_TOO_MANY_LEAVES`,
+ *    `RH_ERR_CSG_NOT_A_SOLID`;
+ * 6. the structure: `RH_ERR_CSG_MISSING_OPERAND` (at the first operator
+ *    short of operands), then `RH_ERR_CSG_UNFINISHED`.
+ *
+ * `out_hit->shape` is the index in `shapes` of the record whose surface
+ * was hit (the leaf step's `leaf`), `out_hit->normal` the solid's outward
+ * normal there (a subtracted solid's turned inward) and
+ * `out_hit->entering` whether the ray enters the solid. Surfaces that
+ * coincide follow rayhit's rule: every result is regularised along the
+ * ray (touching pieces merge, pieces of no length vanish), and on a tie
+ * the left operand's surface is the one reported.
+ *
+ * The answer is bit-for-bit rayhit's `Csg::closest_leaf_hit` (its
+ * single-hit evaluator) on the same solids. Time: the records'
+ * validation, at most `RH_MAX_CSG_LEAVES` more, and the evaluator's
+ * leaf queries, a few per leaf for each boundary it steps past; no
+ * capacity to run out of. Stack: see `RH_MAX_CSG_LEAVES`.
+ *
+ * # Safety
+ *
+ * Pointers that pass the checks must be valid: `shapes` for reading
+ * `shape_count` records (in each, the member of `data` its tag names
+ * initialised), `steps` for reading `step_count` steps, `ray` for
+ * reading, `out_hit` for writing and not overlapping them; none modified
+ * during the call.
+ */
+rh_status rh_csg_intersect(const struct rh_shape *shapes,
+                           size_t shape_count,
+                           const struct rh_csg_step *steps,
+                           size_t step_count,
+                           const struct rh_ray *ray,
+                           float t_min,
+                           float t_max,
+                           struct rh_hit *out_hit);
+
+/**
+ * Validates a CSG program as `rh_csg_intersect` does, without a ray:
+ * `RH_OK` if it is valid, else the first error in that call's order (the
+ * pointers, the counts, `RH_ERR_NOT_COMPILED_IN`, the records, the steps,
+ * the structure). For checking a program once when it is made.
+ *
+ * # Safety
+ *
+ * As `rh_csg_intersect`, for `shapes` and `steps`.
+ */
+rh_status rh_csg_check(const struct rh_shape *shapes,
+                       size_t shape_count,
+                       const struct rh_csg_step *steps,
+                       size_t step_count);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -22,6 +22,9 @@
 //!   ([`rh_polyhedron_build`], [`rh_polyhedron_from_points`]), whose
 //!   expensive validation a query does not repeat
 //!   ([`rh_polyhedron_intersect`]).
+//! - **CSG programs** ([`csg`]): the union, intersection and difference of
+//!   solid records, a postfix list of [`rh_csg_step`]s over a shape array,
+//!   validated on every call ([`rh_csg_intersect`], [`rh_csg_check`]).
 //! - **Statuses** ([`status`]): every call returns an [`rh_status`]: a hit,
 //!   a miss, or the reason its input was refused. Shapes and rays go through
 //!   rayhit's constructors on every call, and each of their typed errors has
@@ -44,6 +47,7 @@
 //! | `oriented_box` | yes | oriented boxes (`rayhit/instance`, `rayhit/box`) |
 //! | `polygon` | yes | planar polygons (`rayhit/polygon`) |
 //! | `polyhedron` | yes | convex polyhedra (`rayhit/polyhedron`) |
+//! | `csg` | yes | CSG programs over the solid records (`rayhit/csg`) |
 //! | `panic-handler` | yes | the library's own trapping `#[panic_handler]`, for the static library |
 //! | `std` | no | links std, for host programs that use the rlib; implies std's panic handler |
 //!
@@ -63,7 +67,14 @@ extern crate std;
 pub mod query;
 pub mod record;
 pub mod status;
+// After the others, whose checks and records it builds on (and so last in
+// the header).
+pub mod csg;
 
+pub use csg::{
+    rh_csg_check, rh_csg_intersect, rh_csg_step, RH_CSG_DIFFERENCE, RH_CSG_INTERSECTION,
+    RH_CSG_LEAF, RH_CSG_UNION, RH_FAMILY_CSG, RH_MAX_CSG_LEAVES, RH_MAX_CSG_STEPS,
+};
 pub use query::{
     rh_any_hit, rh_box_intersect, rh_family_available, rh_intersect, rh_mesh_intersect,
     rh_oriented_box_intersect, rh_plane_intersect, rh_polygon_intersect, rh_polyhedron_build,

@@ -9,6 +9,7 @@
 
 use core::ffi::c_char;
 
+use crate::csg::RH_FAMILY_CSG;
 #[cfg(any(feature = "polygon", feature = "triangle"))]
 use crate::record::{check_flags, RH_FLAG_ONE_SIDED};
 use crate::record::{
@@ -37,7 +38,7 @@ impl Input for rh_oriented_box {}
 
 /// `RH_ERR_NULL_POINTER` or `RH_ERR_MISALIGNED` for a pointer the call
 /// dereferences.
-fn check_pointer<T>(p: *const T) -> Result<(), rh_status> {
+pub(crate) fn check_pointer<T>(p: *const T) -> Result<(), rh_status> {
     if p.is_null() {
         Err(RH_ERR_NULL_POINTER)
     } else if !p.is_aligned() {
@@ -48,7 +49,7 @@ fn check_pointer<T>(p: *const T) -> Result<(), rh_status> {
 }
 
 /// [`check_pointer`] for an array, which may be NULL when empty.
-fn check_array<T>(array: *const T, count: usize) -> Result<(), rh_status> {
+pub(crate) fn check_array<T>(array: *const T, count: usize) -> Result<(), rh_status> {
     if array.is_null() && count == 0 {
         Ok(())
     } else {
@@ -57,7 +58,7 @@ fn check_array<T>(array: *const T, count: usize) -> Result<(), rh_status> {
 }
 
 /// `RH_ERR_TOO_MANY_SHAPES` past [`RH_MAX_SHAPES`].
-fn check_count(count: usize) -> Result<(), rh_status> {
+pub(crate) fn check_count(count: usize) -> Result<(), rh_status> {
     if count > RH_MAX_SHAPES {
         Err(RH_ERR_TOO_MANY_SHAPES)
     } else {
@@ -89,7 +90,7 @@ unsafe fn read<T: Input>(p: *const T) -> T {
 /// most 12 MiB and unmodified while the slice lives; `U` has `T`'s
 /// alignment (4) and every initialised bit pattern of its size is a valid
 /// `U`.
-unsafe fn slice_of<'a, T, U>(array: *const T, count: usize) -> &'a [U] {
+pub(crate) unsafe fn slice_of<'a, T, U>(array: *const T, count: usize) -> &'a [U] {
     let len = count * size_of::<T>() / size_of::<U>();
     if len == 0 {
         return &[];
@@ -108,7 +109,7 @@ unsafe fn slice_of<'a, T, U>(array: *const T, count: usize) -> &'a [U] {
 /// `shapes` has passed [`check_array`], `count` [`check_count`], and
 /// `shapes` points to `count` records that nothing modifies while the slice
 /// lives.
-unsafe fn shape_slice<'a>(shapes: *const rh_shape, count: usize) -> &'a [rh_shape] {
+pub(crate) unsafe fn shape_slice<'a>(shapes: *const rh_shape, count: usize) -> &'a [rh_shape] {
     // SAFETY: forwarded; `count` <= 1024, so the slice spans at most
     // 56 KiB. The records' tag and flags are `u32`s and their payload a
     // union, so any initialised tag and flags make a valid `rh_shape`.
@@ -120,7 +121,7 @@ unsafe fn shape_slice<'a>(shapes: *const rh_shape, count: usize) -> &'a [rh_shap
 /// # Safety
 ///
 /// `ray` has passed [`check_pointer`] and is valid for reads.
-unsafe fn range_and_ray(
+pub(crate) unsafe fn range_and_ray(
     ray: *const rh_ray,
     t_min: f32,
     t_max: f32,
@@ -215,7 +216,10 @@ unsafe fn intersect_one<R: Input>(
 /// `out_hit` has passed [`check_pointer`] and is valid for writes of an
 /// `rh_hit`, and overlaps no input the outcome was computed from while it
 /// was being read.
-unsafe fn respond(outcome: Result<Option<rh_hit>, rh_status>, out_hit: *mut rh_hit) -> rh_status {
+pub(crate) unsafe fn respond(
+    outcome: Result<Option<rh_hit>, rh_status>,
+    out_hit: *mut rh_hit,
+) -> rh_status {
     match outcome {
         Ok(Some(hit)) => {
             // SAFETY: non-null, aligned and valid for writes (checked, and
@@ -484,7 +488,11 @@ pub unsafe extern "C" fn rh_oriented_box_intersect(
 }
 
 /// `too_many` past `max`.
-fn check_at_most(count: usize, max: usize, too_many: rh_status) -> Result<(), rh_status> {
+pub(crate) fn check_at_most(
+    count: usize,
+    max: usize,
+    too_many: rh_status,
+) -> Result<(), rh_status> {
     if count > max {
         Err(too_many)
     } else {
@@ -935,7 +943,8 @@ pub unsafe extern "C" fn rh_shape_check(shape: *const rh_shape) -> rh_status {
 }
 
 /// Whether this build of the library holds the family of shapes `tag`
-/// (`RH_SHAPE_SPHERE`, ..., `RH_FAMILY_POLYGON`, `RH_FAMILY_POLYHEDRON`;
+/// (`RH_SHAPE_SPHERE`, ..., `RH_FAMILY_POLYGON`, `RH_FAMILY_POLYHEDRON`,
+/// `RH_FAMILY_CSG`;
 /// meshes are `RH_SHAPE_TRIANGLE`'s): false for an unknown tag, or for a family left
 /// out by the library's cargo features, whose records and calls then answer
 /// `RH_ERR_NOT_COMPILED_IN`.
@@ -949,6 +958,7 @@ pub extern "C" fn rh_family_available(tag: u32) -> bool {
         || (tag == RH_SHAPE_ORIENTED_BOX && cfg!(feature = "oriented_box"))
         || (tag == RH_FAMILY_POLYGON && cfg!(feature = "polygon"))
         || (tag == RH_FAMILY_POLYHEDRON && cfg!(feature = "polyhedron"))
+        || (tag == RH_FAMILY_CSG && cfg!(feature = "csg"))
 }
 
 /// The name of the status whose value is `status`, as the header spells it

@@ -745,6 +745,29 @@ impl Shape {
     }
 }
 
+impl Shape {
+    /// The shape as a solid for a CSG leaf, `None` for a triangle (which
+    /// encloses nothing). A plane is its half-space below; the caller
+    /// refuses a one-sided one, whose culled face has no inside.
+    #[cfg(feature = "csg")]
+    pub(crate) fn as_solid(&self) -> Option<&dyn rayhit::Solid> {
+        match *self {
+            #[cfg(feature = "sphere")]
+            Shape::Sphere(ref s) => Some(s),
+            #[cfg(feature = "plane")]
+            Shape::Plane(ref p) => Some(p),
+            #[cfg(feature = "triangle")]
+            Shape::Triangle(_) => None,
+            #[cfg(feature = "box")]
+            Shape::Aabb(ref b) => Some(b),
+            #[cfg(feature = "slab")]
+            Shape::Slab(ref s) => Some(s),
+            #[cfg(feature = "oriented_box")]
+            Shape::OrientedBox(ref b) => Some(b),
+        }
+    }
+}
+
 impl rh_hit {
     /// The record of rayhit's `hit` of `ray` on shape number `shape`.
     pub fn new(hit: Hit, ray: &Ray, shape: u32) -> rh_hit {

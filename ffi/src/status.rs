@@ -9,7 +9,7 @@ use core::ffi::CStr;
 /// own arguments, 16-31 the ray, 32-47 the shape record, then 16 values per
 /// family of surfaces (48 spheres, 64 planes, 80 triangles, 96 boxes,
 /// 112 slabs, 128 oriented boxes, 144 polygons, 160 polyhedra, 176
-/// meshes; later families take the next blocks). Each value of a family's
+/// meshes, 192 CSG programs; later families take the next blocks). Each value of a family's
 /// block is one of rayhit's typed constructor errors for that family (a
 /// mesh's triangles give the triangle block's).
 ///
@@ -212,6 +212,25 @@ pub enum rh_status {
     RH_ERR_MESH_INDEX_OUT_OF_RANGE = 176,
     /// The mesh's vertex count exceeds `RH_MAX_MESH_VERTICES`.
     RH_ERR_MESH_TOO_MANY_VERTICES = 177,
+
+    /// A CSG program with no steps (`step_count` is 0).
+    RH_ERR_CSG_EMPTY = 192,
+    /// A CSG program of more steps than `RH_MAX_CSG_STEPS`.
+    RH_ERR_CSG_TOO_MANY_STEPS = 193,
+    /// A step whose `op` is none of the `RH_CSG_*` values, or an operator
+    /// step whose `leaf` is not 0 (reserved).
+    RH_ERR_CSG_UNKNOWN_STEP = 194,
+    /// A leaf step names a shape index not below `shape_count`.
+    RH_ERR_CSG_LEAF_OUT_OF_RANGE = 195,
+    /// A program of more leaf steps than `RH_MAX_CSG_LEAVES`.
+    RH_ERR_CSG_TOO_MANY_LEAVES = 196,
+    /// A leaf step names a record that bounds no solid: a triangle, or a
+    /// plane with `RH_FLAG_ONE_SIDED` (a culled face has no inside).
+    RH_ERR_CSG_NOT_A_SOLID = 197,
+    /// An operator step finds fewer than two results before it.
+    RH_ERR_CSG_MISSING_OPERAND = 198,
+    /// The steps leave more than one result: operators are missing.
+    RH_ERR_CSG_UNFINISHED = 199,
 }
 
 use rh_status::*;
@@ -289,6 +308,14 @@ impl rh_status {
             171 => RH_ERR_POLYHEDRON_NOT_BUILT,
             176 => RH_ERR_MESH_INDEX_OUT_OF_RANGE,
             177 => RH_ERR_MESH_TOO_MANY_VERTICES,
+            192 => RH_ERR_CSG_EMPTY,
+            193 => RH_ERR_CSG_TOO_MANY_STEPS,
+            194 => RH_ERR_CSG_UNKNOWN_STEP,
+            195 => RH_ERR_CSG_LEAF_OUT_OF_RANGE,
+            196 => RH_ERR_CSG_TOO_MANY_LEAVES,
+            197 => RH_ERR_CSG_NOT_A_SOLID,
+            198 => RH_ERR_CSG_MISSING_OPERAND,
+            199 => RH_ERR_CSG_UNFINISHED,
             _ => return None,
         })
     }
@@ -370,6 +397,14 @@ impl rh_status {
             RH_ERR_POLYHEDRON_NOT_BUILT => c"RH_ERR_POLYHEDRON_NOT_BUILT",
             RH_ERR_MESH_INDEX_OUT_OF_RANGE => c"RH_ERR_MESH_INDEX_OUT_OF_RANGE",
             RH_ERR_MESH_TOO_MANY_VERTICES => c"RH_ERR_MESH_TOO_MANY_VERTICES",
+            RH_ERR_CSG_EMPTY => c"RH_ERR_CSG_EMPTY",
+            RH_ERR_CSG_TOO_MANY_STEPS => c"RH_ERR_CSG_TOO_MANY_STEPS",
+            RH_ERR_CSG_UNKNOWN_STEP => c"RH_ERR_CSG_UNKNOWN_STEP",
+            RH_ERR_CSG_LEAF_OUT_OF_RANGE => c"RH_ERR_CSG_LEAF_OUT_OF_RANGE",
+            RH_ERR_CSG_TOO_MANY_LEAVES => c"RH_ERR_CSG_TOO_MANY_LEAVES",
+            RH_ERR_CSG_NOT_A_SOLID => c"RH_ERR_CSG_NOT_A_SOLID",
+            RH_ERR_CSG_MISSING_OPERAND => c"RH_ERR_CSG_MISSING_OPERAND",
+            RH_ERR_CSG_UNFINISHED => c"RH_ERR_CSG_UNFINISHED",
         }
     }
 }
@@ -543,6 +578,24 @@ impl From<rayhit::MeshError> for rh_status {
         match error {
             rayhit::MeshError::IndexOutOfRange { .. } => RH_ERR_MESH_INDEX_OUT_OF_RANGE,
             rayhit::MeshError::Triangle { error, .. } => error.into(),
+        }
+    }
+}
+
+/// Each of rayhit's CSG errors has its status (no wildcard, as above).
+/// The C calls check the step count before rayhit sees the program, and
+/// their stack of span lists is as deep as the program is long, so
+/// `TooManySteps` and `TooDeep` cannot reach C; they map to the status of
+/// a program too long.
+#[cfg(feature = "csg")]
+impl From<rayhit::CsgError> for rh_status {
+    fn from(error: rayhit::CsgError) -> rh_status {
+        use rayhit::CsgError as E;
+        match error {
+            E::Empty => RH_ERR_CSG_EMPTY,
+            E::TooManySteps { .. } | E::TooDeep { .. } => RH_ERR_CSG_TOO_MANY_STEPS,
+            E::MissingOperand { .. } => RH_ERR_CSG_MISSING_OPERAND,
+            E::Unfinished { .. } => RH_ERR_CSG_UNFINISHED,
         }
     }
 }

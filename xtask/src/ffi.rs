@@ -92,10 +92,16 @@ const HOST_FEATURE_SETS: &[&[&str]] = &[
         "--features",
         "polyhedron,panic-handler",
     ],
+    &["--no-default-features", "--features", "csg,panic-handler"],
     &[
         "--no-default-features",
         "--features",
-        "std,sphere,plane,triangle,box,slab,oriented_box,polygon,polyhedron",
+        "csg,sphere,panic-handler",
+    ],
+    &[
+        "--no-default-features",
+        "--features",
+        "std,sphere,plane,triangle,box,slab,oriented_box,polygon,polyhedron,csg",
     ],
 ];
 
