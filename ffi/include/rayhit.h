@@ -99,8 +99,9 @@
 
 /**
  * The most planes of one polyhedron: 32. A built `rh_polyhedron` holds
- * this many, and a query on it needs about 1.1 KiB of stack for rayhit's
- * `ConvexPolyhedron<32>`.
+ * this many, and a query on it takes 4,616 bytes of stack on the
+ * Cortex-M4F (measured by the C firmware, whatever the count), most of it
+ * rayhit's `ConvexPolyhedron<32>` and its query.
  */
 #define RH_MAX_POLYHEDRON_PLANES 32
 
@@ -139,19 +140,22 @@
 #define RH_FAMILY_CSG 9
 
 /**
- * The most steps of one CSG program: 32 (up to 16 leaves and their 15
+ * The most steps of one CSG program: 16 (up to 8 leaves and their 7
  * operators, with one step to spare for a program whose leaf count is
  * refused first).
  */
-#define RH_MAX_CSG_STEPS 32
+#define RH_MAX_CSG_STEPS 16
 
 /**
- * The most leaf steps of one CSG program: 16. A call holds each leaf's
- * validated solid on its stack (at most 148 bytes each, an oriented box),
- * which with the program and its subtree bounds makes about 5 KiB of stack
- * for a call at capacity.
+ * The most leaf steps of one CSG program: 8. The bound is the call's stack:
+ * it holds every leaf's validated solid (up to 152 bytes, an oriented box),
+ * the program with its subtree bounds, and the single-hit evaluator's
+ * recursion, one frame per level of the tree. Measured on the Cortex-M4F
+ * (the C firmware's stack paint): `rh_csg_intersect` takes 6,112 bytes
+ * at capacity with the tree 8 levels deep, 5,216 with it balanced, 4,244
+ * for two leaves; `rh_csg_check` 3,592. (At 16 leaves it took 10,664.)
  */
-#define RH_MAX_CSG_LEAVES 16
+#define RH_MAX_CSG_LEAVES 8
 
 /**
  * Step `op`: push the solid of `shapes[leaf]`. Tag 0 is no step, so a
@@ -1276,8 +1280,8 @@ rh_status rh_polyhedron_from_points(const struct rh_vec3 *points,
  *
  * Rays through edges and vertices are never lost, and the face is decided
  * exactly where rounding could not tell. Time: O(count), the seal, the
- * planes' rebuild and the query, each one pass over the faces; about
- * 1.1 KiB of stack. The result is bit-for-bit rayhit's
+ * planes' rebuild and the query, each one pass over the faces; 4,616
+ * bytes of stack on the Cortex-M4F. The result is bit-for-bit rayhit's
  * `ConvexPolyhedron::closest_face_hit` on the polyhedron built.
  *
  * # Safety

@@ -21,16 +21,19 @@ use crate::status::rh_status::{self, *};
 /// and an `rh_shape` with this tag is `RH_ERR_UNKNOWN_TAG`.
 pub const RH_FAMILY_CSG: u32 = 9;
 
-/// The most steps of one CSG program: 32 (up to 16 leaves and their 15
+/// The most steps of one CSG program: 16 (up to 8 leaves and their 7
 /// operators, with one step to spare for a program whose leaf count is
 /// refused first).
-pub const RH_MAX_CSG_STEPS: usize = 32;
+pub const RH_MAX_CSG_STEPS: usize = 16;
 
-/// The most leaf steps of one CSG program: 16. A call holds each leaf's
-/// validated solid on its stack (at most 148 bytes each, an oriented box),
-/// which with the program and its subtree bounds makes about 5 KiB of stack
-/// for a call at capacity.
-pub const RH_MAX_CSG_LEAVES: usize = 16;
+/// The most leaf steps of one CSG program: 8. The bound is the call's stack:
+/// it holds every leaf's validated solid (up to 152 bytes, an oriented box),
+/// the program with its subtree bounds, and the single-hit evaluator's
+/// recursion, one frame per level of the tree. Measured on the Cortex-M4F
+/// (the C firmware's stack paint): `rh_csg_intersect` takes 6,112 bytes
+/// at capacity with the tree 8 levels deep, 5,216 with it balanced, 4,244
+/// for two leaves; `rh_csg_check` 3,592. (At 16 leaves it took 10,664.)
+pub const RH_MAX_CSG_LEAVES: usize = 8;
 
 /// Step `op`: push the solid of `shapes[leaf]`. Tag 0 is no step, so a
 /// zero-filled step is refused (`RH_ERR_CSG_UNKNOWN_STEP`).

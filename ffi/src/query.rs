@@ -860,8 +860,8 @@ pub unsafe extern "C" fn rh_polyhedron_from_points(
 ///
 /// Rays through edges and vertices are never lost, and the face is decided
 /// exactly where rounding could not tell. Time: O(count), the seal, the
-/// planes' rebuild and the query, each one pass over the faces; about
-/// 1.1 KiB of stack. The result is bit-for-bit rayhit's
+/// planes' rebuild and the query, each one pass over the faces; 4,616
+/// bytes of stack on the Cortex-M4F. The result is bit-for-bit rayhit's
 /// `ConvexPolyhedron::closest_face_hit` on the polyhedron built.
 ///
 /// # Safety

@@ -70,8 +70,9 @@ pub const RH_MAX_POLYGON_VERTICES: usize = 1 << 16;
 pub const RH_MAX_MESH_VERTICES: usize = 1 << 20;
 
 /// The most planes of one polyhedron: 32. A built `rh_polyhedron` holds
-/// this many, and a query on it needs about 1.1 KiB of stack for rayhit's
-/// `ConvexPolyhedron<32>`.
+/// this many, and a query on it takes 4,616 bytes of stack on the
+/// Cortex-M4F (measured by the C firmware, whatever the count), most of it
+/// rayhit's `ConvexPolyhedron<32>` and its query.
 pub const RH_MAX_POLYHEDRON_PLANES: usize = 32;
 
 /// The most points `rh_polyhedron_from_points` takes: 64. Its hull costs

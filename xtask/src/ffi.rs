@@ -246,11 +246,17 @@ pub fn run(args: &[String]) -> Result {
         p.polyhedron_hits
     );
 
+    let c = &summary.csg;
+    eprintln!(
+        "csg: {} programs with {} cases ({} hits)",
+        c.programs, c.cases, c.hits
+    );
+
     step("C host test (gcc, AddressSanitizer, UBSan)");
     // RH_TEST_FAMILIES: the families each library holds, as bits 1 << tag
-    // (tags 1-6, RH_FAMILY_POLYGON 7, RH_FAMILY_POLYHEDRON 8).
+    // (tags 1-6, RH_FAMILY_POLYGON 7, RH_FAMILY_POLYHEDRON 8, RH_FAMILY_CSG 9).
     for (sphere_only, families, name) in [
-        (false, "510", "host_test"),
+        (false, "1022", "host_test"),
         (true, "2", "host_test_sphere_only"),
     ] {
         let binary = paths.out.join(name);
@@ -284,7 +290,7 @@ pub fn run(args: &[String]) -> Result {
             .args(M4F_FLAGS)
             .args(["-ffunction-sections", "-fdata-sections"])
             .args(["--specs=rdimon.specs", "-nostartfiles"])
-            .arg("-DRH_TEST_FAMILIES=510")
+            .arg("-DRH_TEST_FAMILIES=1022")
             .arg("-I")
             .arg(paths.ffi.join("include"))
             .arg("-I")

@@ -37,7 +37,17 @@ _Static_assert(sizeof(rh_box) <= sizeof(rh_shape_data) &&
 _Static_assert(RH_SHAPE_SPHERE == 1 && RH_SHAPE_PLANE == 2 && RH_SHAPE_TRIANGLE == 3 &&
                    RH_SHAPE_BOX == 4 && RH_SHAPE_SLAB == 5 && RH_SHAPE_ORIENTED_BOX == 6,
                "the tags");
-_Static_assert(RH_FAMILY_POLYGON == 7 && RH_FAMILY_POLYHEDRON == 8, "the families by pointer");
+_Static_assert(RH_FAMILY_POLYGON == 7 && RH_FAMILY_POLYHEDRON == 8 && RH_FAMILY_CSG == 9,
+               "the families by pointer");
+_Static_assert(RH_CSG_LEAF == 1 && RH_CSG_UNION == 2 && RH_CSG_INTERSECTION == 3 &&
+                   RH_CSG_DIFFERENCE == 4,
+               "the CSG step operators");
+_Static_assert(RH_MAX_CSG_STEPS == 16 && RH_MAX_CSG_LEAVES == 8, "the CSG limits");
+_Static_assert(RH_MAX_CSG_STEPS == 2 * RH_MAX_CSG_LEAVES,
+               "the CSG steps: a program of every leaf and its operators, and one to spare");
+_Static_assert(sizeof(rh_csg_step) == 8 && offsetof(rh_csg_step, leaf) == 4 &&
+                   _Alignof(rh_csg_step) == 4,
+               "rh_csg_step is {op, leaf}, 8 bytes");
 _Static_assert(RH_MAX_POLYGON_VERTICES == 65536 && RH_MAX_MESH_VERTICES == 1048576 &&
                    RH_MAX_POLYHEDRON_PLANES == 32 && RH_MAX_HULL_POINTS == 64,
                "the limits of the calls by pointer");
@@ -573,6 +583,14 @@ static void check_names(rh_tally *t)
         {RH_ERR_POLYHEDRON_NOT_BUILT, 171, "RH_ERR_POLYHEDRON_NOT_BUILT"},
         {RH_ERR_MESH_INDEX_OUT_OF_RANGE, 176, "RH_ERR_MESH_INDEX_OUT_OF_RANGE"},
         {RH_ERR_MESH_TOO_MANY_VERTICES, 177, "RH_ERR_MESH_TOO_MANY_VERTICES"},
+        {RH_ERR_CSG_EMPTY, 192, "RH_ERR_CSG_EMPTY"},
+        {RH_ERR_CSG_TOO_MANY_STEPS, 193, "RH_ERR_CSG_TOO_MANY_STEPS"},
+        {RH_ERR_CSG_UNKNOWN_STEP, 194, "RH_ERR_CSG_UNKNOWN_STEP"},
+        {RH_ERR_CSG_LEAF_OUT_OF_RANGE, 195, "RH_ERR_CSG_LEAF_OUT_OF_RANGE"},
+        {RH_ERR_CSG_TOO_MANY_LEAVES, 196, "RH_ERR_CSG_TOO_MANY_LEAVES"},
+        {RH_ERR_CSG_NOT_A_SOLID, 197, "RH_ERR_CSG_NOT_A_SOLID"},
+        {RH_ERR_CSG_MISSING_OPERAND, 198, "RH_ERR_CSG_MISSING_OPERAND"},
+        {RH_ERR_CSG_UNFINISHED, 199, "RH_ERR_CSG_UNFINISHED"},
     };
     size_t known = 0;
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
@@ -607,8 +625,10 @@ static void check_families(rh_tally *t)
           "rh_family_available(RH_FAMILY_POLYGON) matches RH_TEST_FAMILIES");
     CHECK(t, rh_family_available(RH_FAMILY_POLYHEDRON) == has_family(RH_FAMILY_POLYHEDRON),
           "rh_family_available(RH_FAMILY_POLYHEDRON) matches RH_TEST_FAMILIES");
+    CHECK(t, rh_family_available(RH_FAMILY_CSG) == has_family(RH_FAMILY_CSG),
+          "rh_family_available(RH_FAMILY_CSG) matches RH_TEST_FAMILIES");
     CHECK(t, !rh_family_available(0), "rh_family_available(0)");
-    CHECK(t, !rh_family_available(9), "rh_family_available(9)");
+    CHECK(t, !rh_family_available(10), "rh_family_available(10)");
     CHECK(t, !rh_family_available(32), "rh_family_available(32)");
     CHECK(t, !rh_family_available(UINT32_MAX), "rh_family_available(UINT32_MAX)");
 }
@@ -2570,6 +2590,770 @@ static void check_polyhedra(rh_tally *t)
     CHECK(t, untouched(&h), "polyhedron: no write after RH_ERR_NULL_POINTER");
 }
 
+/* ---- CSG programs ------------------------------------------------------------ */
+
+/* rh_csg_intersect with a sentinel output: the status, and (for any status
+ * but RH_OK) that nothing was written. */
+static rh_status csg_intersect(rh_tally *t, const rh_shape *shapes, size_t shape_count,
+                               const rh_csg_step *steps, size_t step_count, const rh_ray *ray,
+                               float t_min, float t_max, rh_hit *out)
+{
+    rh_hit local;
+    fill_sentinel(&local);
+    rh_status s =
+        rh_csg_intersect(shapes, shape_count, steps, step_count, ray, t_min, t_max, &local);
+    if (s != RH_OK) {
+        CHECK(t, untouched(&local), "rh_csg_intersect wrote *out_hit without returning RH_OK");
+    }
+    if (out) {
+        *out = local;
+    }
+    return s;
+}
+
+/* A program both calls must refuse (or accept) alike: rh_csg_intersect on
+ * a valid ray and range, and rh_csg_check. */
+static void csg_status(rh_tally *t, const rh_shape *shapes, size_t shape_count,
+                       const rh_csg_step *steps, size_t step_count, rh_status want,
+                       const char *what)
+{
+    rh_ray ray = ray_of(-1.0f, 2.0f, 2.0f, 1.0f, 0.0f, 0.0f);
+    rh_status got = csg_intersect(t, shapes, shape_count, steps, step_count, &ray, 0.0f,
+                                  INFINITY, NULL);
+    /* A valid program: RH_OK or RH_MISS for this ray. */
+    STATUS(t, want == RH_OK && got == RH_MISS ? RH_OK : got, want, what);
+    STATUS(t, rh_csg_check(shapes, shape_count, steps, step_count), want, what);
+    /* Whatever the program, the call and the check agree. */
+    rh_status check = rh_csg_check(shapes, shape_count, steps, step_count);
+    CHECK(t, check == got || (check == RH_OK && (got == RH_OK || got == RH_MISS)),
+          "rh_csg_check agrees with rh_csg_intersect");
+}
+
+/* One exact answer of a program: t, the point, the normal, entering and
+ * the record index, or RH_MISS (shape UINT32_MAX). */
+typedef struct csg_answer {
+    float ray[6];
+    float t_min, t_max;
+    float t, normal[3];
+    int entering;
+    uint32_t shape;
+} csg_answer;
+
+#define CSG_MISS UINT32_MAX
+
+static void csg_answers(rh_tally *t, const rh_shape *shapes, size_t shape_count,
+                        const rh_csg_step *steps, size_t step_count, const csg_answer *answers,
+                        size_t answer_count, const char *what)
+{
+    char detail[160];
+    for (size_t i = 0; i < answer_count; i++) {
+        const csg_answer *a = &answers[i];
+        const float *r = a->ray;
+        rh_ray ray = ray_of(r[0], r[1], r[2], r[3], r[4], r[5]);
+        rh_hit h;
+        /* The unit direction, exact for the axis rays here. */
+        float len = sqrtf(r[3] * r[3] + r[4] * r[4] + r[5] * r[5]);
+        float u[3] = {r[3] / len, r[4] / len, r[5] / len};
+        rh_status want = in_family(RH_FAMILY_CSG, a->shape == CSG_MISS ? RH_MISS : RH_OK);
+        rh_status got =
+            csg_intersect(t, shapes, shape_count, steps, step_count, &ray, a->t_min, a->t_max, &h);
+        snprintf(detail, sizeof detail, "%s, answer %lu", what, (unsigned long)i);
+        STATUS(t, got, want, detail);
+        if (got != RH_OK || want != RH_OK) {
+            continue;
+        }
+        int same = h.t == a->t && h.normal.x == a->normal[0] && h.normal.y == a->normal[1] &&
+                   h.normal.z == a->normal[2] && h.entering == (a->entering != 0) &&
+                   h.shape == a->shape && h.point.x == r[0] + a->t * u[0] &&
+                   h.point.y == r[1] + a->t * u[1] && h.point.z == r[2] + a->t * u[2];
+        if (!same) {
+            snprintf(detail, sizeof detail,
+                     "%s, answer %lu: got t %g n (%g %g %g) entering %d shape %lu", what,
+                     (unsigned long)i, (double)h.t, (double)h.normal.x, (double)h.normal.y,
+                     (double)h.normal.z, (int)h.entering, (unsigned long)h.shape);
+        }
+        CHECK(t, same, detail);
+        CHECK(t, isfinite(h.error) && h.error >= 0.0f, detail);
+    }
+}
+
+/* Records: the box [0,4]^3, the box [1,3]x[1,3]x[-1,5] through it, and
+ * more for the other checks. */
+static rh_shape csg_shapes[20];
+static rh_csg_step csg_steps[RH_MAX_CSG_STEPS + 2];
+
+/* A second misaligned buffer, for two misaligned pointers at once. */
+static union {
+    rh_shape shapes[2];
+    rh_csg_step steps[8];
+    unsigned char bytes[2 * sizeof(rh_shape) + 8];
+} csg_misaligned;
+
+static const void *csg_misaligned_copy(const void *record, size_t size)
+{
+    memcpy(csg_misaligned.bytes + 1, record, size);
+    return csg_misaligned.bytes + 1;
+}
+
+static rh_csg_step leaf_step(uint32_t leaf)
+{
+    rh_csg_step s;
+    s.op = RH_CSG_LEAF;
+    s.leaf = leaf;
+    return s;
+}
+
+static rh_csg_step op_step(uint32_t op)
+{
+    rh_csg_step s;
+    s.op = op;
+    s.leaf = 0;
+    return s;
+}
+
+static void check_csg_statuses(rh_tally *t)
+{
+    const uint32_t F = RH_FAMILY_CSG;
+    rh_shape shapes[4];
+    shapes[0] = box_record(box_of(0, 0, 0, 4, 4, 4));
+    shapes[1] = box_record(box_of(1, 1, -1, 3, 3, 5));
+    shapes[2] = triangle_record(triangle_of(vec_of(0, 0, 1), vec_of(1, 0, 1), vec_of(0, 1, 1)), 0);
+    shapes[3] = plane_record(plane_of(0, 0, 1, -2), RH_FLAG_ONE_SIDED);
+    rh_shape bad_sphere = sphere_record(sphere_of(0, 0, 0, -1.0f));
+    rh_shape bad_box = box_record(box_of(1, 0, 0, 0, 1, 1));
+    const rh_status sphere_bad = in_family(F, RH_ERR_SPHERE_RADIUS_NOT_POSITIVE);
+    const rh_status box_bad = in_family(F, RH_ERR_BOX_INVERTED);
+    const rh_csg_step diff[3] = {leaf_step(0), leaf_step(1), op_step(RH_CSG_DIFFERENCE)};
+    rh_csg_step s[8];
+    rh_shape r[4];
+
+    /* A valid program. */
+    csg_status(t, shapes, 2, diff, 3, in_family(F, RH_OK), "box minus box");
+    csg_status(t, shapes, 1, diff, 1, in_family(F, RH_OK), "a single leaf");
+
+    /* 192: no steps, whether steps is NULL or not. */
+    csg_status(t, shapes, 2, NULL, 0, RH_ERR_CSG_EMPTY, "steps NULL, step_count 0");
+    csg_status(t, shapes, 2, diff, 0, RH_ERR_CSG_EMPTY, "step_count 0");
+    csg_status(t, NULL, 0, NULL, 0, RH_ERR_CSG_EMPTY, "nothing at all");
+    /* 193: more than RH_MAX_CSG_STEPS, refused before the steps are read
+     * (`diff` holds 3). */
+    csg_status(t, shapes, 2, diff, RH_MAX_CSG_STEPS + 1, RH_ERR_CSG_TOO_MANY_STEPS,
+               "step_count RH_MAX_CSG_STEPS + 1");
+    csg_status(t, shapes, 2, diff, SIZE_MAX, RH_ERR_CSG_TOO_MANY_STEPS, "step_count SIZE_MAX");
+    /* 194: op 0 (a zero-filled step), op 5, op UINT32_MAX, an operator
+     * with a leaf. */
+    memset(s, 0, sizeof s);
+    csg_status(t, shapes, 2, s, 1, in_family(F, RH_ERR_CSG_UNKNOWN_STEP), "op 0");
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = op_step(5);
+    csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_UNKNOWN_STEP), "op 5");
+    s[2] = op_step(UINT32_MAX);
+    csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_UNKNOWN_STEP), "op UINT32_MAX");
+    for (uint32_t op = RH_CSG_UNION; op <= RH_CSG_DIFFERENCE; op++) {
+        s[2] = op_step(op);
+        csg_status(t, shapes, 2, s, 3, in_family(F, RH_OK), "each operator");
+        s[2].leaf = 1;
+        csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_UNKNOWN_STEP),
+                   "an operator with leaf 1");
+        s[2].leaf = UINT32_MAX;
+        csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_UNKNOWN_STEP),
+                   "an operator with leaf UINT32_MAX");
+    }
+    /* 195: a leaf past shape_count, or into no shapes at all. */
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(2);
+    s[2] = op_step(RH_CSG_UNION);
+    csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE), "leaf 2 of 2");
+    s[1] = leaf_step(UINT32_MAX);
+    csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE),
+               "leaf UINT32_MAX");
+    csg_status(t, NULL, 0, diff, 1, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE),
+               "leaf 0 of no shapes (shapes NULL)");
+    csg_status(t, shapes, 0, diff, 1, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE),
+               "leaf 0 of no shapes");
+    /* 197: a triangle, a one-sided plane. */
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(2);
+    s[2] = op_step(RH_CSG_UNION);
+    csg_status(t, shapes, 4, s, 3, in_family(F, RH_ERR_CSG_NOT_A_SOLID), "a triangle leaf");
+    s[1] = leaf_step(3);
+    csg_status(t, shapes, 4, s, 3, in_family(F, RH_ERR_CSG_NOT_A_SOLID),
+               "a one-sided plane leaf");
+    r[0] = triangle_record(shapes[2].data.triangle, RH_FLAG_ONE_SIDED);
+    csg_status(t, r, 1, diff, 1, in_family(F, RH_ERR_CSG_NOT_A_SOLID),
+               "a one-sided triangle leaf");
+    /* The triangle and the one-sided plane are fine records, unreferenced. */
+    csg_status(t, shapes, 4, diff, 3, in_family(F, RH_OK), "unreferenced triangle and plane");
+    /* 198: an operator short of operands. */
+    s[0] = op_step(RH_CSG_UNION);
+    csg_status(t, shapes, 2, s, 1, in_family(F, RH_ERR_CSG_MISSING_OPERAND), "an operator alone");
+    s[0] = leaf_step(0);
+    s[1] = op_step(RH_CSG_INTERSECTION);
+    csg_status(t, shapes, 2, s, 2, in_family(F, RH_ERR_CSG_MISSING_OPERAND),
+               "an operator with one operand");
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = op_step(RH_CSG_UNION);
+    s[3] = op_step(RH_CSG_DIFFERENCE);
+    csg_status(t, shapes, 2, s, 4, in_family(F, RH_ERR_CSG_MISSING_OPERAND),
+               "two operators, two leaves");
+    /* 199: results left over. */
+    csg_status(t, shapes, 2, diff, 2, in_family(F, RH_ERR_CSG_UNFINISHED), "two leaves");
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = leaf_step(0);
+    s[3] = op_step(RH_CSG_UNION);
+    csg_status(t, shapes, 2, s, 4, in_family(F, RH_ERR_CSG_UNFINISHED), "three leaves, one op");
+
+    /* Records: every record is validated, named by a leaf or not, in index
+     * order, and before any step. */
+    r[0] = shapes[0];
+    r[1] = shapes[1];
+    r[2] = bad_sphere;
+    csg_status(t, r, 3, diff, 3, sphere_bad, "an unreferenced invalid record");
+    r[0] = bad_box;
+    csg_status(t, r, 3, diff, 3, box_bad, "two invalid records: the first");
+    r[0] = shapes[0];
+    r[1] = tagged(RH_FAMILY_CSG, 0);
+    csg_status(t, r, 2, diff, 3, in_family(F, RH_ERR_UNKNOWN_TAG), "a record tagged RH_FAMILY_CSG");
+    r[1] = tagged(0, 0);
+    csg_status(t, r, 2, diff, 3, in_family(F, RH_ERR_UNKNOWN_TAG), "a record tagged 0");
+    r[1] = box_record(box_of(1, 1, -1, 3, 3, 5));
+    r[1].flags = RH_FLAG_ONE_SIDED;
+    csg_status(t, r, 2, diff, 3, in_family(F, RH_ERR_BAD_FLAGS), "a one-sided box leaf");
+    r[1] = bad_sphere;
+    memset(s, 0, sizeof s);
+    csg_status(t, r, 2, s, 3, sphere_bad, "a record error before an unknown step");
+    s[0] = leaf_step(7);
+    csg_status(t, r, 2, s, 1, sphere_bad, "a record error before a leaf out of range");
+    s[0] = op_step(RH_CSG_UNION);
+    csg_status(t, r, 2, s, 1, sphere_bad, "a record error before a missing operand");
+    csg_status(t, r, 2, diff, 2, sphere_bad, "a record error before unfinished");
+    r[1] = shapes[2];
+    r[0] = bad_sphere;
+    s[0] = leaf_step(1);
+    csg_status(t, r, 2, s, 1, sphere_bad, "a record error before not a solid");
+
+    /* The steps in order, each with its checks in order. */
+    s[0] = op_step(0);
+    s[1] = leaf_step(9);
+    csg_status(t, shapes, 2, s, 2, in_family(F, RH_ERR_CSG_UNKNOWN_STEP),
+               "unknown step, then a leaf out of range");
+    s[0] = leaf_step(9);
+    s[1] = op_step(0);
+    csg_status(t, shapes, 2, s, 2, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE),
+               "a leaf out of range, then an unknown step");
+    s[0] = leaf_step(2);
+    s[1] = leaf_step(9);
+    csg_status(t, shapes, 4, s, 2, in_family(F, RH_ERR_CSG_NOT_A_SOLID),
+               "not a solid, then a leaf out of range");
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(3);
+    s[2] = op_step(6);
+    csg_status(t, shapes, 4, s, 3, in_family(F, RH_ERR_CSG_NOT_A_SOLID),
+               "not a solid, then an unknown step");
+    /* The steps before the structure. */
+    s[0] = op_step(RH_CSG_UNION);
+    s[1] = leaf_step(9);
+    csg_status(t, shapes, 2, s, 2, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE),
+               "a leaf out of range after a missing operand");
+    s[1] = leaf_step(2);
+    csg_status(t, shapes, 4, s, 2, in_family(F, RH_ERR_CSG_NOT_A_SOLID),
+               "not a solid after a missing operand");
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(0);
+    s[2] = op_step(7);
+    csg_status(t, shapes, 2, s, 3, in_family(F, RH_ERR_CSG_UNKNOWN_STEP),
+               "an unknown step where the program is unfinished");
+    s[0] = leaf_step(3);
+    csg_status(t, shapes, 4, s, 2, in_family(F, RH_ERR_CSG_NOT_A_SOLID),
+               "not a solid where the program is unfinished");
+    /* The structure: the first operator short of operands before the
+     * results left over. */
+    s[0] = leaf_step(0);
+    s[1] = op_step(RH_CSG_UNION);
+    s[2] = leaf_step(1);
+    s[3] = leaf_step(0);
+    csg_status(t, shapes, 2, s, 4, in_family(F, RH_ERR_CSG_MISSING_OPERAND),
+               "a missing operand, then unfinished");
+
+    /* The counts: shapes, then steps, before the range. */
+    STATUS(t, rh_csg_check(shapes, RH_MAX_SHAPES + 1, diff, 3), RH_ERR_TOO_MANY_SHAPES,
+           "rh_csg_check: shape_count RH_MAX_SHAPES + 1");
+    csg_status(t, shapes, RH_MAX_SHAPES + 1, diff, 3, RH_ERR_TOO_MANY_SHAPES,
+               "shape_count RH_MAX_SHAPES + 1");
+    csg_status(t, shapes, SIZE_MAX, diff, 3, RH_ERR_TOO_MANY_SHAPES, "shape_count SIZE_MAX");
+    csg_status(t, shapes, RH_MAX_SHAPES + 1, diff, 0, RH_ERR_TOO_MANY_SHAPES,
+               "too many shapes before no steps");
+    csg_status(t, shapes, RH_MAX_SHAPES + 1, diff, RH_MAX_CSG_STEPS + 1, RH_ERR_TOO_MANY_SHAPES,
+               "too many shapes before too many steps");
+    rh_ray ray = ray_of(-1.0f, 2.0f, 2.0f, 1.0f, 0.0f, 0.0f);
+    rh_ray far = ray_of(PAST_MAX_COORD, 2.0f, 2.0f, 1.0f, 0.0f, 0.0f);
+    rh_ray zero = ray_of(-1.0f, 2.0f, 2.0f, 0.0f, 0.0f, 0.0f);
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 0, &ray, NAN, INFINITY, NULL), RH_ERR_CSG_EMPTY,
+           "no steps before the range");
+    STATUS(t,
+           csg_intersect(t, shapes, 2, diff, RH_MAX_CSG_STEPS + 1, &ray, NAN, INFINITY, NULL),
+           RH_ERR_CSG_TOO_MANY_STEPS, "too many steps before the range");
+    STATUS(t,
+           csg_intersect(t, shapes, RH_MAX_SHAPES + 1, diff, 3, &ray, 1.0f, 0.0f, NULL),
+           RH_ERR_TOO_MANY_SHAPES, "too many shapes before the range");
+    /* The range, then the ray, then the family, the records and steps. */
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, &ray, NAN, INFINITY, NULL), RH_ERR_RANGE_NAN,
+           "the range NaN");
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, &ray, 1.0f, 1.0f, NULL), RH_ERR_RANGE_EMPTY,
+           "the range empty");
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, &zero, NAN, INFINITY, NULL), RH_ERR_RANGE_NAN,
+           "the range before the ray");
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, &zero, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_DIRECTION_ZERO, "the ray direction zero");
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, &far, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_ORIGIN_TOO_FAR, "the ray origin too far");
+    r[0] = bad_sphere;
+    STATUS(t, csg_intersect(t, r, 1, diff, 1, &zero, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_DIRECTION_ZERO, "the ray before the records");
+    memset(s, 0, sizeof s);
+    STATUS(t, csg_intersect(t, shapes, 2, s, 1, &zero, 0.0f, INFINITY, NULL),
+           RH_ERR_RAY_DIRECTION_ZERO, "the ray before the steps");
+    STATUS(t, csg_intersect(t, shapes, 2, s, 1, &ray, 0.0f, INFINITY, NULL),
+           in_family(F, RH_ERR_CSG_UNKNOWN_STEP), "a valid ray, an unknown step");
+    /* A valid program in a library without CSG: RH_ERR_NOT_COMPILED_IN,
+     * after the ray, before the records. */
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, &ray, 0.0f, INFINITY, NULL),
+           in_family(F, RH_OK), "the family");
+}
+
+static void check_csg_pointers(rh_tally *t)
+{
+    rh_shape shapes[2];
+    shapes[0] = box_record(box_of(0, 0, 0, 4, 4, 4));
+    shapes[1] = box_record(box_of(1, 1, -1, 3, 3, 5));
+    const rh_csg_step diff[3] = {leaf_step(0), leaf_step(1), op_step(RH_CSG_DIFFERENCE)};
+    rh_ray ray = ray_of(-1.0f, 2.0f, 2.0f, 1.0f, 0.0f, 0.0f);
+    rh_hit h;
+    const float inf = INFINITY;
+    const rh_status ok = in_family(RH_FAMILY_CSG, RH_OK);
+
+    /* Each pointer NULL, then misaligned, in parameter order. */
+    STATUS(t, csg_intersect(t, NULL, 2, diff, 3, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "csg: shapes NULL");
+    STATUS(t, rh_csg_check(NULL, 2, diff, 3), RH_ERR_NULL_POINTER, "rh_csg_check: shapes NULL");
+    STATUS(t, csg_intersect(t, shapes, 2, NULL, 3, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "csg: steps NULL");
+    STATUS(t, rh_csg_check(shapes, 2, NULL, 3), RH_ERR_NULL_POINTER, "rh_csg_check: steps NULL");
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, NULL, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "csg: ray NULL");
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, &ray, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "csg: out_hit NULL");
+    const rh_shape *mis_shapes = misaligned_copy(shapes, sizeof shapes);
+    STATUS(t, csg_intersect(t, mis_shapes, 2, diff, 3, &ray, 0.0f, inf, NULL), RH_ERR_MISALIGNED,
+           "csg: shapes misaligned");
+    STATUS(t, rh_csg_check(mis_shapes, 2, diff, 3), RH_ERR_MISALIGNED,
+           "rh_csg_check: shapes misaligned");
+    STATUS(t, csg_intersect(t, mis_shapes, 0, diff, 3, &ray, 0.0f, inf, NULL), RH_ERR_MISALIGNED,
+           "csg: shapes misaligned with shape_count 0");
+    const rh_csg_step *mis_steps = csg_misaligned_copy(diff, sizeof diff);
+    STATUS(t, csg_intersect(t, shapes, 2, mis_steps, 3, &ray, 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "csg: steps misaligned");
+    STATUS(t, rh_csg_check(shapes, 2, mis_steps, 3), RH_ERR_MISALIGNED,
+           "rh_csg_check: steps misaligned");
+    STATUS(t, csg_intersect(t, shapes, 2, mis_steps, 0, &ray, 0.0f, inf, NULL), RH_ERR_MISALIGNED,
+           "csg: steps misaligned with step_count 0");
+    const rh_ray *mis_ray = misaligned_copy(&ray, sizeof ray);
+    STATUS(t, csg_intersect(t, shapes, 2, diff, 3, mis_ray, 0.0f, inf, NULL), RH_ERR_MISALIGNED,
+           "csg: ray misaligned");
+    rh_hit *mis_out = (rh_hit *)(void *)(csg_misaligned.bytes + 1);
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, &ray, 0.0f, inf, mis_out), RH_ERR_MISALIGNED,
+           "csg: out_hit misaligned");
+
+    /* Adjacent pairs: the earlier parameter wins. */
+    STATUS(t, csg_intersect(t, NULL, 2, NULL, 3, NULL, 0.0f, inf, NULL), RH_ERR_NULL_POINTER,
+           "csg: everything NULL");
+    STATUS(t, csg_intersect(t, mis_shapes, 2, NULL, 3, &ray, 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "csg: shapes misaligned before steps NULL");
+    STATUS(t, csg_intersect(t, NULL, 2, mis_steps, 3, &ray, 0.0f, inf, NULL),
+           RH_ERR_NULL_POINTER, "csg: shapes NULL before steps misaligned");
+    STATUS(t, rh_csg_check(mis_shapes, 2, NULL, 3), RH_ERR_MISALIGNED,
+           "rh_csg_check: shapes misaligned before steps NULL");
+    STATUS(t, rh_csg_check(NULL, 2, mis_steps, 3), RH_ERR_NULL_POINTER,
+           "rh_csg_check: shapes NULL before steps misaligned");
+    STATUS(t, csg_intersect(t, shapes, 2, mis_steps, 3, NULL, 0.0f, inf, NULL),
+           RH_ERR_MISALIGNED, "csg: steps misaligned before ray NULL");
+    STATUS(t, csg_intersect(t, shapes, 2, NULL, 3, mis_ray, 0.0f, inf, NULL),
+           RH_ERR_NULL_POINTER, "csg: steps NULL before ray misaligned");
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, mis_ray, 0.0f, inf, NULL), RH_ERR_MISALIGNED,
+           "csg: ray misaligned before out_hit NULL");
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, NULL, 0.0f, inf, mis_out),
+           RH_ERR_NULL_POINTER, "csg: ray NULL before out_hit misaligned");
+    STATUS(t, rh_csg_intersect(shapes, RH_MAX_SHAPES + 1, diff, 0, &ray, NAN, inf, mis_out),
+           RH_ERR_MISALIGNED, "csg: out_hit misaligned before the counts");
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, &ray, NAN, inf, NULL), RH_ERR_NULL_POINTER,
+           "csg: out_hit NULL before the range");
+    STATUS(t, rh_csg_check(NULL, 1, diff, 0), RH_ERR_NULL_POINTER,
+           "rh_csg_check: shapes NULL before no steps");
+    STATUS(t, rh_csg_check(shapes, 2, NULL, RH_MAX_CSG_STEPS + 1), RH_ERR_NULL_POINTER,
+           "rh_csg_check: steps NULL before too many steps");
+    STATUS(t, rh_csg_check(NULL, RH_MAX_SHAPES + 1, diff, 3), RH_ERR_NULL_POINTER,
+           "rh_csg_check: shapes NULL before too many shapes");
+
+    /* `shapes` NULL with shape_count 0 is allowed: a program of no leaves
+     * is then refused by its steps. `steps` NULL with step_count 0 is no
+     * program. */
+    const rh_csg_step union_alone[1] = {op_step(RH_CSG_UNION)};
+    STATUS(t, csg_intersect(t, NULL, 0, union_alone, 1, &ray, 0.0f, inf, NULL),
+           in_family(RH_FAMILY_CSG, RH_ERR_CSG_MISSING_OPERAND), "csg: shapes NULL, count 0");
+    STATUS(t, rh_csg_check(NULL, 0, union_alone, 1),
+           in_family(RH_FAMILY_CSG, RH_ERR_CSG_MISSING_OPERAND),
+           "rh_csg_check: shapes NULL, count 0");
+    STATUS(t, csg_intersect(t, shapes, 2, NULL, 0, &ray, 0.0f, inf, NULL), RH_ERR_CSG_EMPTY,
+           "csg: steps NULL, count 0");
+    STATUS(t, rh_csg_check(shapes, 2, NULL, 0), RH_ERR_CSG_EMPTY,
+           "rh_csg_check: steps NULL, count 0");
+
+    /* No write on an error or a miss; a write on a hit. */
+    fill_sentinel(&h);
+    STATUS(t, rh_csg_intersect(shapes, 2, NULL, 3, &ray, 0.0f, inf, &h), RH_ERR_NULL_POINTER,
+           "csg: steps NULL");
+    CHECK(t, untouched(&h), "csg: no write after RH_ERR_NULL_POINTER");
+    rh_ray hole = ray_of(2.0f, 2.0f, -5.0f, 0.0f, 0.0f, 1.0f);
+    fill_sentinel(&h);
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, &hole, 0.0f, inf, &h),
+           in_family(RH_FAMILY_CSG, RH_MISS), "csg: down the hole");
+    CHECK(t, untouched(&h), "csg: no write after RH_MISS");
+    fill_sentinel(&h);
+    STATUS(t, rh_csg_intersect(shapes, 2, diff, 3, &ray, 0.0f, inf, &h), ok, "csg: a hit");
+    CHECK(t, (ok == RH_OK) == !untouched(&h), "csg: written on RH_OK only");
+}
+
+/* RH_MAX_CSG_LEAVES (8) unit cubes in a row along x, [2i, 2i + 1] x [0, 1]
+ * x [0, 1], joined by 7 unions: the largest program, 2 * RH_MAX_CSG_LEAVES
+ * - 1 = 15 steps. */
+static size_t csg_row(rh_shape *shapes, rh_csg_step *steps, size_t leaves)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < leaves; i++) {
+        float x = 2.0f * (float)i;
+        shapes[i] = box_record(box_of(x, 0, 0, x + 1.0f, 1, 1));
+        steps[n++] = leaf_step((uint32_t)i);
+        if (i > 0) {
+            steps[n++] = op_step(RH_CSG_UNION);
+        }
+    }
+    return n;
+}
+
+/* The row's last cube, [CSG_ROW_LAST, CSG_ROW_LAST + 1] (14 to 15), and a
+ * cube in its middle, [CSG_ROW_MID, CSG_ROW_MID + 1] (10 to 11). */
+#define CSG_ROW_LAST (2 * (RH_MAX_CSG_LEAVES - 1))
+#define CSG_ROW_MID (2 * (RH_MAX_CSG_LEAVES / 2 + 1))
+
+static void check_csg_limits(rh_tally *t)
+{
+    const uint32_t F = RH_FAMILY_CSG;
+    size_t n = csg_row(csg_shapes, csg_steps, RH_MAX_CSG_LEAVES);
+    CHECK(t, n == 2 * RH_MAX_CSG_LEAVES - 1 && n < RH_MAX_CSG_STEPS, "the row: 15 steps");
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES, csg_steps, n, in_family(F, RH_OK),
+               "8 leaves, 15 steps");
+    /* Along the row from x = -1 (t = x + 1), from x = 100 back (t = 100 -
+     * x), from inside the middle cube, and down the gap after it. */
+    static const csg_answer row[] = {
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, 1, INFINITY, 2, {1, 0, 0}, 0, 0},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, 2, INFINITY, 3, {-1, 0, 0}, 1, 1},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, CSG_ROW_LAST, INFINITY, CSG_ROW_LAST + 1, {-1, 0, 0}, 1,
+         RH_MAX_CSG_LEAVES - 1},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, CSG_ROW_LAST + 1, INFINITY, CSG_ROW_LAST + 2, {1, 0, 0}, 0,
+         RH_MAX_CSG_LEAVES - 1},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, CSG_ROW_LAST + 2, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{100, 0.5f, 0.5f, -1, 0, 0}, 0, INFINITY, 100 - (CSG_ROW_LAST + 1), {1, 0, 0}, 1,
+         RH_MAX_CSG_LEAVES - 1},
+        {{CSG_ROW_MID + 0.5f, 0.5f, 0.5f, 1, 0, 0}, 0, INFINITY, 0.5f, {1, 0, 0}, 0,
+         CSG_ROW_MID / 2},
+        {{CSG_ROW_MID + 1.5f, 0.5f, -3, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    _Static_assert(CSG_ROW_LAST == 14 && 100 - (CSG_ROW_LAST + 1) == 85 && CSG_ROW_MID == 10,
+                   "the row's answers: the last cube [14, 15], the middle one [10, 11]");
+    csg_answers(t, csg_shapes, RH_MAX_CSG_LEAVES, csg_steps, n, row, sizeof row / sizeof row[0],
+                "the row of 8");
+    /* A balanced tree of the same 8 leaves (3 levels of unions, as a binary
+     * counter: after leaf i, one union per trailing zero of i + 1): the
+     * same answers. */
+    n = 0;
+    for (uint32_t i = 0; i < RH_MAX_CSG_LEAVES; i++) {
+        csg_steps[n++] = leaf_step(i);
+        for (uint32_t k = i + 1; k % 2 == 0; k /= 2) {
+            csg_steps[n++] = op_step(RH_CSG_UNION);
+        }
+    }
+    CHECK(t, n == 2 * RH_MAX_CSG_LEAVES - 1, "the balanced tree: 15 steps");
+    CHECK(t, csg_steps[2].op == RH_CSG_UNION && csg_steps[5].op == RH_CSG_UNION &&
+                 csg_steps[6].op == RH_CSG_UNION && csg_steps[7].op == RH_CSG_LEAF &&
+                 csg_steps[12].op == RH_CSG_UNION && csg_steps[13].op == RH_CSG_UNION &&
+                 csg_steps[14].op == RH_CSG_UNION,
+          "the balanced tree: 0 1 | 2 3 | | 4 5 | 6 7 | | |");
+    csg_answers(t, csg_shapes, RH_MAX_CSG_LEAVES, csg_steps, n, row, sizeof row / sizeof row[0],
+                "the balanced tree of 8");
+
+    /* 9 leaves: refused at the 9th, in 16 steps or fewer. */
+    n = csg_row(csg_shapes, csg_steps, RH_MAX_CSG_LEAVES + 1);
+    CHECK(t, n == RH_MAX_CSG_STEPS + 1, "9 leaves, 8 unions: 17 steps");
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 1, csg_steps, n, RH_ERR_CSG_TOO_MANY_STEPS,
+               "17 steps");
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 1, csg_steps, RH_MAX_CSG_STEPS,
+               in_family(F, RH_ERR_CSG_TOO_MANY_LEAVES), "9 leaves in 16 steps");
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 1, csg_steps, RH_MAX_CSG_STEPS - 1,
+               in_family(F, RH_OK), "the first 15 of them: 8 leaves");
+    /* 9 leaves then one operator: leaves first. */
+    for (uint32_t i = 0; i <= RH_MAX_CSG_LEAVES; i++) {
+        csg_steps[i] = leaf_step(i);
+    }
+    csg_steps[RH_MAX_CSG_LEAVES + 1] = op_step(RH_CSG_UNION);
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 1, csg_steps, RH_MAX_CSG_LEAVES + 2,
+               in_family(F, RH_ERR_CSG_TOO_MANY_LEAVES), "9 leaves in a row");
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 1, csg_steps, RH_MAX_CSG_LEAVES,
+               in_family(F, RH_ERR_CSG_UNFINISHED), "8 leaves and no operator");
+    /* The 9th leaf's checks: out of range before too many; too many before
+     * not a solid. */
+    csg_shapes[RH_MAX_CSG_LEAVES + 1] =
+        triangle_record(triangle_of(vec_of(0, 0, 1), vec_of(1, 0, 1), vec_of(0, 1, 1)), 0);
+    csg_steps[RH_MAX_CSG_LEAVES] = leaf_step(RH_MAX_CSG_LEAVES + 2);
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 2, csg_steps, RH_MAX_CSG_LEAVES + 2,
+               in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE), "9th leaf out of range");
+    csg_steps[RH_MAX_CSG_LEAVES] = leaf_step(RH_MAX_CSG_LEAVES + 1);
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 2, csg_steps, RH_MAX_CSG_LEAVES + 2,
+               in_family(F, RH_ERR_CSG_TOO_MANY_LEAVES), "9th leaf a triangle");
+    csg_steps[RH_MAX_CSG_LEAVES] = op_step(0);
+    csg_status(t, csg_shapes, RH_MAX_CSG_LEAVES + 2, csg_steps, RH_MAX_CSG_LEAVES + 2,
+               in_family(F, RH_ERR_CSG_UNKNOWN_STEP), "9th step unknown");
+    /* The same record named by all 8 leaves: one cube. */
+    csg_steps[0] = leaf_step(3);
+    for (uint32_t i = 1; i < RH_MAX_CSG_LEAVES; i++) {
+        csg_steps[2 * i - 1] = leaf_step(3);
+        csg_steps[2 * i] = op_step(i % 2 ? RH_CSG_UNION : RH_CSG_INTERSECTION);
+    }
+    static const csg_answer cube3[] = {
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, 0, INFINITY, 7, {-1, 0, 0}, 1, 3},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, 7, INFINITY, 8, {1, 0, 0}, 0, 3},
+        {{-1, 0.5f, 0.5f, 1, 0, 0}, 8, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    csg_answers(t, csg_shapes, 4, csg_steps, 2 * RH_MAX_CSG_LEAVES - 1, cube3,
+                sizeof cube3 / sizeof cube3[0], "record 3 named by 8 leaves");
+
+    /* RH_MAX_SHAPES records, the program naming the last and the first. */
+    for (size_t i = 0; i < RH_MAX_SHAPES; i++) {
+        crowd[i] = sphere_record(sphere_of(0.0f, 0.0f, 10.0f + (float)i, 0.25f));
+    }
+    crowd[RH_MAX_SHAPES - 1] = box_record(box_of(-1, -1, 5, 1, 1, 7));
+    rh_csg_step two[3] = {leaf_step(RH_MAX_SHAPES - 1), leaf_step(0), op_step(RH_CSG_UNION)};
+    static const csg_answer crowded[] = {
+        {{0, 0, 0, 0, 0, 1}, 0, INFINITY, 5, {0, 0, -1}, 1, RH_MAX_SHAPES - 1},
+        {{0, 0, 0, 0, 0, 1}, 7, INFINITY, 9.75f, {0, 0, -1}, 1, 0},
+    };
+    csg_answers(t, crowd, RH_MAX_SHAPES, two, 3, crowded, sizeof crowded / sizeof crowded[0],
+                "RH_MAX_SHAPES records");
+    two[0] = leaf_step(RH_MAX_SHAPES);
+    csg_status(t, crowd, RH_MAX_SHAPES, two, 3, in_family(F, RH_ERR_CSG_LEAF_OUT_OF_RANGE),
+               "leaf RH_MAX_SHAPES");
+}
+
+static void check_csg_answers(rh_tally *t)
+{
+    rh_shape shapes[4];
+    rh_csg_step s[8];
+    /* The box [0,4]^3 minus the box [1,3]x[1,3]x[-1,5]: a square tube
+     * along z. Its faces from the hole are the subtracted box's, normals
+     * turned inward, record 1. */
+    shapes[0] = box_record(box_of(0, 0, 0, 4, 4, 4));
+    shapes[1] = box_record(box_of(1, 1, -1, 3, 3, 5));
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = op_step(RH_CSG_DIFFERENCE);
+    static const csg_answer tube[] = {
+        /* Across the hole along +x: in, out into the hole, in, out. */
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+        {{-1, 2, 2, 1, 0, 0}, 1, INFINITY, 2, {1, 0, 0}, 0, 1},
+        {{-1, 2, 2, 1, 0, 0}, 2, INFINITY, 4, {-1, 0, 0}, 1, 1},
+        {{-1, 2, 2, 1, 0, 0}, 4, INFINITY, 5, {1, 0, 0}, 0, 0},
+        {{-1, 2, 2, 1, 0, 0}, 5, INFINITY, 0, {0}, 0, CSG_MISS},
+        /* The range: open, so t_max at the first hit misses it. */
+        {{-1, 2, 2, 1, 0, 0}, 0, 1, 0, {0}, 0, CSG_MISS},
+        {{-1, 2, 2, 1, 0, 0}, 1, 2, 0, {0}, 0, CSG_MISS},
+        {{-1, 2, 2, 1, 0, 0}, 0.5f, 3, 1, {-1, 0, 0}, 1, 0},
+        {{-1, 2, 2, 1, 0, 0}, 1.5f, 3, 2, {1, 0, 0}, 0, 1},
+        {{-1, 2, 2, 1, 0, 0}, -INFINITY, INFINITY, 1, {-1, 0, 0}, 1, 0},
+        /* Along -y, and with longer directions (t is a distance). */
+        {{2, 10, 2, 0, -1, 0}, 0, INFINITY, 6, {0, 1, 0}, 1, 0},
+        {{2, 10, 2, 0, -1, 0}, 6, INFINITY, 7, {0, -1, 0}, 0, 1},
+        {{2, 10, 2, 0, -2, 0}, 0, INFINITY, 6, {0, 1, 0}, 1, 0},
+        {{2, 2, 2, 0, -4, 0}, 0, INFINITY, 1, {0, 1, 0}, 1, 1},
+        /* From inside the hole: the hole's wall, entering. */
+        {{2, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 1},
+        {{2, 2, 2, -1, 0, 0}, 0, INFINITY, 1, {1, 0, 0}, 1, 1},
+        /* From inside the material: leaving into the hole or out. */
+        {{0.5f, 2, 2, 1, 0, 0}, 0, INFINITY, 0.5f, {1, 0, 0}, 0, 1},
+        {{0.5f, 2, 2, -1, 0, 0}, 0, INFINITY, 0.5f, {-1, 0, 0}, 0, 0},
+        {{0.5f, 0.5f, 2, 0, 0, 1}, 0, INFINITY, 2, {0, 0, 1}, 0, 0},
+        /* Down the hole, and beside the tube: misses. */
+        {{2, 2, -5, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{2, 2, 10, 0, 0, -1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{5, 2, -5, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        /* Through the material along z: the box's faces. */
+        {{0.5f, 0.5f, -1, 0, 0, 1}, 0, INFINITY, 1, {0, 0, -1}, 1, 0},
+        {{3.5f, 2, 10, 0, 0, -1}, 0, INFINITY, 6, {0, 0, 1}, 1, 0},
+        /* Far: at 1e3 along x, the t exact. */
+        {{-1024, 2, 2, 1, 0, 0}, 0, INFINITY, 1024, {-1, 0, 0}, 1, 0},
+        {{-1024, 2, 2, 1, 0, 0}, 1024, INFINITY, 1025, {1, 0, 0}, 0, 1},
+    };
+    csg_answers(t, shapes, 2, s, 3, tube, sizeof tube / sizeof tube[0], "box minus box");
+
+    /* The same difference, its records the other way round. */
+    shapes[2] = shapes[0];
+    s[0] = leaf_step(2);
+    static const csg_answer swapped[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 2},
+        {{-1, 2, 2, 1, 0, 0}, 1, INFINITY, 2, {1, 0, 0}, 0, 1},
+    };
+    csg_answers(t, shapes, 3, s, 3, swapped, sizeof swapped / sizeof swapped[0],
+                "box minus box, the box as record 2");
+
+    /* Union and intersection of the box [0,4]^3 and the bar
+     * [2,6]x[1,3]x[1,3]. */
+    shapes[1] = box_record(box_of(2, 1, 1, 6, 3, 3));
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = op_step(RH_CSG_UNION);
+    static const csg_answer joined[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+        {{-1, 2, 2, 1, 0, 0}, 1, INFINITY, 7, {1, 0, 0}, 0, 1},
+        {{10, 2, 2, -1, 0, 0}, 0, INFINITY, 4, {1, 0, 0}, 1, 1},
+        {{10, 2, 2, -1, 0, 0}, 4, INFINITY, 10, {-1, 0, 0}, 0, 0},
+        {{3, 2, 2, 1, 0, 0}, 0, INFINITY, 3, {1, 0, 0}, 0, 1},
+        {{3, 2, 2, -1, 0, 0}, 0, INFINITY, 3, {-1, 0, 0}, 0, 0},
+        {{5, 2, 10, 0, 0, -1}, 0, INFINITY, 7, {0, 0, 1}, 1, 1},
+        {{5, 5, 2, 0, 0, -1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    csg_answers(t, shapes, 2, s, 3, joined, sizeof joined / sizeof joined[0], "box union bar");
+    s[2] = op_step(RH_CSG_INTERSECTION);
+    static const csg_answer common[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 3, {-1, 0, 0}, 1, 1},
+        {{-1, 2, 2, 1, 0, 0}, 3, INFINITY, 5, {1, 0, 0}, 0, 0},
+        {{10, 2, 2, -1, 0, 0}, 0, INFINITY, 6, {1, 0, 0}, 1, 0},
+        {{3, 2, 2, 0, 1, 0}, 0, INFINITY, 1, {0, 1, 0}, 0, 1},
+        {{3, 2, 10, 0, 0, -1}, 0, INFINITY, 7, {0, 0, 1}, 1, 1},
+        {{1, 2, 2, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{5, 2, 2, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    csg_answers(t, shapes, 2, s, 3, common, sizeof common / sizeof common[0],
+                "box intersection bar");
+
+    /* Coincident faces. The box [0,4]^3 minus [2,4]x[0,4]x[0,4], which
+     * shares its faces x = 4, y = 0, 4 and z = 0, 4: from +x the shared
+     * face x = 4 is no boundary (inside both: outside the result), so the
+     * first hit is the cut at x = 2, on record 1, turned inward. */
+    shapes[1] = box_record(box_of(2, 0, 0, 4, 4, 4));
+    s[2] = op_step(RH_CSG_DIFFERENCE);
+    static const csg_answer cut[] = {
+        {{10, 2, 2, -1, 0, 0}, 0, INFINITY, 8, {1, 0, 0}, 1, 1},
+        {{10, 2, 2, -1, 0, 0}, 8, INFINITY, 10, {-1, 0, 0}, 0, 0},
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+        {{-1, 2, 2, 1, 0, 0}, 1, INFINITY, 3, {1, 0, 0}, 0, 1},
+        {{-1, 2, 2, 1, 0, 0}, 3, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{3, 2, -1, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{3, 2, 10, 0, 0, -1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{1, 2, 10, 0, 0, -1}, 0, INFINITY, 6, {0, 0, 1}, 1, 0},
+    };
+    csg_answers(t, shapes, 2, s, 3, cut, sizeof cut / sizeof cut[0],
+                "box minus a box sharing a face");
+    /* A tie: the union of two boxes sharing the face x = 0, entered there
+     * at once: the left operand's surface, whichever record it is. */
+    shapes[1] = box_record(box_of(0, 1, 1, 2, 3, 3));
+    s[2] = op_step(RH_CSG_UNION);
+    static const csg_answer tie_left0[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+    };
+    csg_answers(t, shapes, 2, s, 3, tie_left0, 1, "a tie in a union: the left operand");
+    s[2] = op_step(RH_CSG_INTERSECTION);
+    csg_answers(t, shapes, 2, s, 3, tie_left0, 1, "a tie in an intersection: the left operand");
+    s[0] = leaf_step(1);
+    s[1] = leaf_step(0);
+    static const csg_answer tie_left1[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 1},
+    };
+    csg_answers(t, shapes, 2, s, 3, tie_left1, 1, "a tie, operands swapped: the left operand");
+    s[2] = op_step(RH_CSG_UNION);
+    csg_answers(t, shapes, 2, s, 3, tie_left1, 1, "a tie, union swapped: the left operand");
+    /* Two copies of one box, intersected: the left's faces both ways. */
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(0);
+    s[2] = op_step(RH_CSG_INTERSECTION);
+    static const csg_answer same_box[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+        {{-1, 2, 2, 1, 0, 0}, 1, INFINITY, 5, {1, 0, 0}, 0, 0},
+    };
+    csg_answers(t, shapes, 1, s, 3, same_box, 2, "a box intersected with itself");
+    /* A box minus itself: nothing (every face cancels). */
+    s[2] = op_step(RH_CSG_DIFFERENCE);
+    static const csg_answer nothing[] = {
+        {{-1, 2, 2, 1, 0, 0}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{2, 2, 2, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    csg_answers(t, shapes, 1, s, 3, nothing, 2, "a box minus itself");
+
+    /* A two-sided plane leaf is its half-space z - 2 <= 0: alone, and
+     * cutting the box [0,4]^3 at z = 2. */
+    shapes[1] = plane_record(plane_of(0, 0, 1, -2), 0);
+    static const csg_answer half_space[] = {
+        {{0, 0, 10, 0, 0, -1}, 0, INFINITY, 8, {0, 0, 1}, 1, 1},
+        {{0, 0, 0, 0, 0, 1}, 0, INFINITY, 2, {0, 0, 1}, 0, 1},
+        {{0, 0, 0, 0, 0, -1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{0, 0, 10, 0, 0, 1}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{0, 0, 10, 1, 0, 0}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    const rh_csg_step plane_leaf[1] = {leaf_step(1)};
+    csg_answers(t, shapes, 2, plane_leaf, 1, half_space, 5, "a two-sided plane leaf");
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = op_step(RH_CSG_INTERSECTION);
+    static const csg_answer lower[] = {
+        {{2, 2, 10, 0, 0, -1}, 0, INFINITY, 8, {0, 0, 1}, 1, 1},
+        {{2, 2, 10, 0, 0, -1}, 8, INFINITY, 10, {0, 0, -1}, 0, 0},
+        {{-1, 2, 3, 1, 0, 0}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+        {{-1, 2, 1, 1, 0, 0}, 0, INFINITY, 1, {-1, 0, 0}, 1, 0},
+    };
+    csg_answers(t, shapes, 2, s, 3, lower, 4, "the box cut by a half-space");
+    s[2] = op_step(RH_CSG_DIFFERENCE);
+    static const csg_answer upper[] = {
+        {{2, 2, 10, 0, 0, -1}, 0, INFINITY, 6, {0, 0, 1}, 1, 0},
+        {{2, 2, 10, 0, 0, -1}, 6, INFINITY, 8, {0, 0, -1}, 0, 1},
+        {{2, 2, -10, 0, 0, 1}, 0, INFINITY, 12, {0, 0, -1}, 1, 1},
+        {{-1, 2, 1, 1, 0, 0}, 0, INFINITY, 0, {0}, 0, CSG_MISS},
+    };
+    csg_answers(t, shapes, 2, s, 3, upper, 4, "the box minus a half-space");
+
+    /* A ball minus a box, on the axis where f32 is exact. */
+    shapes[0] = sphere_record(sphere_of(0, 0, 0, 2));
+    shapes[1] = box_record(box_of(-1, -1, -1, 1, 1, 1));
+    s[0] = leaf_step(0);
+    s[1] = leaf_step(1);
+    s[2] = op_step(RH_CSG_DIFFERENCE);
+    static const csg_answer hollow[] = {
+        {{-4, 0, 0, 1, 0, 0}, 0, INFINITY, 2, {-1, 0, 0}, 1, 0},
+        {{-4, 0, 0, 1, 0, 0}, 2, INFINITY, 3, {1, 0, 0}, 0, 1},
+        {{0, 0, 0, 0, 0, 1}, 0, INFINITY, 1, {0, 0, -1}, 1, 1},
+        {{0, 0, 8, 0, 0, -1}, 0, INFINITY, 6, {0, 0, 1}, 1, 0},
+    };
+    csg_answers(t, shapes, 2, s, 3, hollow, 4, "a ball minus a box");
+}
+
+static void check_csg(rh_tally *t)
+{
+    check_csg_statuses(t);
+    check_csg_pointers(t);
+    check_csg_limits(t);
+    check_csg_answers(t);
+}
+
 void rh_check_statuses(rh_tally *t)
 {
     check_names(t);
@@ -2584,6 +3368,7 @@ void rh_check_statuses(rh_tally *t)
     check_polygons(t);
     check_meshes(t);
     check_polyhedra(t);
+    check_csg(t);
 }
 
 /* ---- the vectors ------------------------------------------------------------ */

@@ -1,6 +1,6 @@
 /*
  * The pointer calls against rayhit's own answers (pointer_vectors.h): each
- * polygon, mesh and polyhedron vector through its call, the status and
+ * polygon, mesh, polyhedron and CSG vector through its call, the status and
  * every field of the hit compared bit for bit. The expected answers are
  * rayhit's Rust API's, computed on the host by `cargo xtask ffi`; nothing
  * here is derived from the library under test.
@@ -218,15 +218,68 @@ static void check_polyhedra(rh_tally *t)
     }
 }
 
+/* A program's records, as C fills them in (at most RH_MAX_CSG_LEAVES per
+ * program in the tables, and a few spare). */
+static rh_shape csg_records[2 * RH_MAX_CSG_LEAVES];
+
+static unsigned long csg_hits;
+
+static void check_csg(rh_tally *t)
+{
+    for (size_t p = 0; p < rh_pvec_csg_program_count; p++) {
+        const rh_pvec_csg_program *v = &rh_pvec_csg_programs[p];
+        char detail[160];
+        int in_bounds = v->shape_count <= sizeof csg_records / sizeof csg_records[0] &&
+                        (size_t)v->first_shape + v->shape_count <= rh_pvec_csg_shape_count &&
+                        (size_t)v->first_step + v->step_count <= rh_pvec_csg_step_count;
+        check(t, in_bounds, "csg program in bounds", p, "");
+        if (!in_bounds) {
+            continue;
+        }
+        for (uint32_t i = 0; i < v->shape_count; i++) {
+            const rh_vec_shape *s = &rh_pvec_csg_shapes[v->first_shape + i];
+            csg_records[i].tag = s->tag;
+            csg_records[i].flags = s->flags;
+            memcpy(csg_records[i].data.words, s->words, sizeof s->words);
+        }
+        const rh_csg_step *steps = rh_pvec_csg_steps + v->first_step;
+        rh_status got = rh_csg_check(csg_records, v->shape_count, steps, v->step_count);
+        rh_status want = expected(RH_FAMILY_CSG, v->status);
+        snprintf(detail, sizeof detail, "status %s (%lu), want %s (%lu)", rh_status_name(got),
+                 (unsigned long)got, rh_status_name(want), (unsigned long)want);
+        check(t, got == want, "csg program check", p, detail);
+        for (size_t c = 0; c < rh_pvec_csg_case_count; c++) {
+            const rh_pvec_csg_case *q = &rh_pvec_csg_cases[c];
+            if (q->program != p) {
+                continue;
+            }
+            rh_ray ray = ray_from(q->ray);
+            rh_hit h, before;
+            poison(&h);
+            memcpy(&before, &h, sizeof h);
+            got = rh_csg_intersect(csg_records, v->shape_count, steps, v->step_count, &ray,
+                                   from_bits(q->range[0]), from_bits(q->range[1]), &h);
+            compare(t, "csg vector", c, got, &h, &before, expected(RH_FAMILY_CSG, q->status),
+                    &q->hit);
+            csg_hits += got == RH_OK;
+        }
+    }
+}
+
 void rh_check_pointer_vectors(rh_tally *t)
 {
     hits = 0;
+    csg_hits = 0;
     check_polygons(t);
     check_meshes(t);
     check_polyhedra(t);
+    check_csg(t);
     printf("pointer vectors: %lu polygon, %lu mesh, %lu polyhedron cases over %lu polyhedra "
            "(%lu hits)\n",
            (unsigned long)rh_pvec_polygon_case_count, (unsigned long)rh_pvec_mesh_case_count,
            (unsigned long)rh_pvec_polyhedron_case_count, (unsigned long)rh_pvec_polyhedron_count,
            hits);
+    printf("csg vectors: %lu cases over %lu programs (%lu hits)\n",
+           (unsigned long)rh_pvec_csg_case_count, (unsigned long)rh_pvec_csg_program_count,
+           csg_hits);
 }
