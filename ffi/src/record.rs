@@ -70,8 +70,9 @@ pub const RH_MAX_POLYGON_VERTICES: usize = 1 << 16;
 pub const RH_MAX_MESH_VERTICES: usize = 1 << 20;
 
 /// The most planes of one polyhedron: 32. A built `rh_polyhedron` holds
-/// this many, and a query on it needs about 1.1 KiB of stack for rayhit's
-/// `ConvexPolyhedron<32>`.
+/// this many, and a query on it takes 4,616 bytes of stack on the
+/// Cortex-M4F (measured by the C firmware, whatever the count), most of it
+/// rayhit's `ConvexPolyhedron<32>` and its query.
 pub const RH_MAX_POLYHEDRON_PLANES: usize = 32;
 
 /// The most points `rh_polyhedron_from_points` takes: 64. Its hull costs
@@ -741,6 +742,29 @@ impl Shape {
             Shape::Slab(s) => s.any_hit(ray, range),
             #[cfg(feature = "oriented_box")]
             Shape::OrientedBox(b) => b.any_hit(ray, range),
+        }
+    }
+}
+
+impl Shape {
+    /// The shape as a solid for a CSG leaf, `None` for a triangle (which
+    /// encloses nothing). A plane is its half-space below; the caller
+    /// refuses a one-sided one, whose culled face has no inside.
+    #[cfg(feature = "csg")]
+    pub(crate) fn as_solid(&self) -> Option<&dyn rayhit::Solid> {
+        match *self {
+            #[cfg(feature = "sphere")]
+            Shape::Sphere(ref s) => Some(s),
+            #[cfg(feature = "plane")]
+            Shape::Plane(ref p) => Some(p),
+            #[cfg(feature = "triangle")]
+            Shape::Triangle(_) => None,
+            #[cfg(feature = "box")]
+            Shape::Aabb(ref b) => Some(b),
+            #[cfg(feature = "slab")]
+            Shape::Slab(ref s) => Some(s),
+            #[cfg(feature = "oriented_box")]
+            Shape::OrientedBox(ref b) => Some(b),
         }
     }
 }
