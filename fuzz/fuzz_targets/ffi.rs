@@ -7,7 +7,8 @@
 //!
 //! Byte 0 selects raw or structured geometry (see the crate docs) and the
 //! mode: 192 and above fuzz the pointer calls (polygon, mesh, polyhedron),
-//! anything below the record calls. Bytes past the end read as zero.
+//! 160 to 191 the CSG calls, anything below the record calls. Bytes past
+//! the end read as zero.
 //!
 //! ## Record mode
 //!
@@ -72,6 +73,41 @@
 //!    passed (for a mesh, the vertex or the triangle count) is beyond its
 //!    bound (the array still holds what was decoded).
 //!
+//! ## CSG mode
+//!
+//! 1. the scale s (1 byte), a cluster every solid is made in (a centre c
+//!    in s·[−1, 1]³, a size r = s·2^−j·[1/2, 1]), and the number of records
+//!    n (1 to 8 or none three times in four, else up to 20);
+//! 2. each record (1 byte of kind): a sphere (centre in c + r·[−1, 1]³,
+//!    radius r·[1/8, 9/8]), a box (half-sizes r·[1/8, 9/8], one axis flat
+//!    one time in sixteen), a slab (a normal in [−1, 1]³ through a point of
+//!    the cluster), an oriented box (a quaternion of 4 signed bytes,
+//!    normalised fifteen times in sixteen), a plane (a half-space through a
+//!    point of the cluster; `RH_FLAG_ONE_SIDED` one time in eight, an
+//!    undefined flag one in eight), each 4 to 6 in 32; a triangle (one- or
+//!    two-sided) 2 in 32; a tag among the families', 0, `RH_FAMILY_CSG`
+//!    and `u32::MAX` with raw payload, a wholly raw record, or a sphere with
+//!    flags it refuses, 1 in 32 each;
+//! 3. the steps: twelve times in sixteen a random well-formed postfix
+//!    expression of 1 to `RH_MAX_CSG_LEAVES` leaves (one time in sixteen
+//!    one more, past the leaf bound; each leaf a record index, one time in 32 at or past the end or
+//!    `u32::MAX`), one time in four then changed one to three times (a step
+//!    made raw, an operator given a non-zero `leaf`, a step deleted, a leaf
+//!    or an operator inserted, the program cut short); two in sixteen
+//!    `RH_MAX_CSG_LEAVES` + 1 to + 16 steps, seven in eight leaves (past
+//!    the leaf bound); else 0 to 40
+//!    raw steps (op 0, the four known ones, 5 to 8 or any word; leaf 0, a
+//!    small index or any word);
+//! 4. the ray: in raw mode one time in four raw bits (and a raw range),
+//!    else an origin in c + 4r·[−1, 1]³, c + r/4·[−1, 1]³ or up to 2²³·r
+//!    away, aimed at a leaf's point or c (jittered by r·2^−m), along an
+//!    axis, or random; the range at scale r ([`Bytes::range`]);
+//! 5. a fault byte: one time in eight a byte whose bits make each pointer
+//!    (shapes, steps, ray, output) NULL or misaligned; independently (the
+//!    byte's high bits), one in sixteen the shape count beyond
+//!    `RH_MAX_SHAPES` or a prefix of the records, one in sixteen the step
+//!    count beyond `RH_MAX_CSG_STEPS`, 0 or a prefix.
+//!
 //! # Invariants
 //!
 //! For `rh_intersect`, `rh_any_hit`, `rh_shape_check` and, on each record,
@@ -106,7 +142,27 @@
 //!   `RH_ERR_POLYHEDRON_NOT_BUILT`;
 //! - on any other status the output buffer is untouched;
 //! - `rh_any_hit` says `RH_OK` exactly when `rh_intersect` does;
-//! - `rh_family_available` holds tags 1–8 and no other;
+//! - `rh_csg_intersect`'s status is the oracle's: the pointers (shapes,
+//!   steps, ray, output), the counts (`RH_ERR_TOO_MANY_SHAPES`,
+//!   `RH_ERR_CSG_EMPTY`, `RH_ERR_CSG_TOO_MANY_STEPS`), the range, the ray,
+//!   every record in index order (as above), each step in order (unknown
+//!   op or an operator with a non-zero leaf, then for a leaf its index,
+//!   the 17th leaf, a record that bounds no solid: a triangle or a
+//!   one-sided plane), then the structure by a stack simulated here
+//!   (`RH_ERR_CSG_MISSING_OPERAND` at the first operator short of
+//!   operands, then `RH_ERR_CSG_UNFINISHED`); on a valid program the same
+//!   program built from rayhit's types (`Csg::<RH_MAX_CSG_STEPS,
+//!   RH_MAX_CSG_STEPS>::new`, the C API's program type, which must
+//!   accept it) gives `RH_OK` or `RH_MISS` by `closest_leaf_hit`, and the
+//!   hit bit for bit with `shape` the leaf's record index; the hit's t is
+//!   finite and strictly inside the range, its normal unit, `ray.at(t)`
+//!   within its error of the named record's surface (a leaf's record);
+//!   the output is untouched on any other status;
+//! - `rh_csg_check` returns its own oracle's status (the same order
+//!   without the ray, the range and the output), which is
+//!   `rh_csg_intersect`'s (`RH_OK` for `RH_MISS`) whenever the ray, the
+//!   range and the output pointer pass;
+//! - `rh_family_available` holds tags 1–9 and no other;
 //! - every status returned has a name.
 //!
 //! The library never reads past the arrays (AddressSanitizer: each is
@@ -123,21 +179,23 @@ use libfuzzer_sys::fuzz_target;
 use rayhit::glam::{Quat, Vec3};
 use rayhit::math::Libm;
 use rayhit::{
-    normal_tolerance, Aabb, AabbError, Bounds, ConvexPolyhedron, Hit, Instance, InstanceError,
+    normal_tolerance, Aabb, AabbError, Bounds, ConvexPolyhedron, Csg, Hit, Instance, InstanceError,
     Interval, MeshError, OrientedBox, Plane, PlaneError, Polygon, PolygonError, PolyhedronError,
-    Ray, RayError, Slab, SlabError, Sphere, SphereError, Surface, Triangle, TriangleError,
-    TriangleMesh,
+    Ray, RayError, Slab, SlabError, Solid, Sphere, SphereError, Step, Surface, Triangle,
+    TriangleError, TriangleMesh,
 };
 use rayhit_ffi::{
-    rh_any_hit, rh_box, rh_box_intersect, rh_family_available, rh_hit, rh_intersect,
-    rh_mesh_intersect, rh_oriented_box, rh_oriented_box_intersect, rh_plane, rh_plane_intersect,
-    rh_polygon_intersect, rh_polyhedron, rh_polyhedron_build, rh_polyhedron_from_points,
-    rh_polyhedron_intersect, rh_quat, rh_ray, rh_shape, rh_shape_check, rh_slab, rh_slab_intersect,
-    rh_sphere, rh_sphere_intersect, rh_status, rh_status_name, rh_triangle, rh_triangle_intersect,
-    rh_vec3, RH_FAMILY_POLYGON, RH_FAMILY_POLYHEDRON, RH_FLAG_ONE_SIDED, RH_MAX_HULL_POINTS,
-    RH_MAX_MESH_VERTICES, RH_MAX_POLYGON_VERTICES, RH_MAX_POLYHEDRON_PLANES, RH_MAX_SHAPES,
-    RH_SHAPE_BOX, RH_SHAPE_ORIENTED_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE, RH_SHAPE_SLAB,
-    RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
+    rh_any_hit, rh_box, rh_box_intersect, rh_csg_check, rh_csg_intersect, rh_csg_step,
+    rh_family_available, rh_hit, rh_intersect, rh_mesh_intersect, rh_oriented_box,
+    rh_oriented_box_intersect, rh_plane, rh_plane_intersect, rh_polygon_intersect, rh_polyhedron,
+    rh_polyhedron_build, rh_polyhedron_from_points, rh_polyhedron_intersect, rh_quat, rh_ray,
+    rh_shape, rh_shape_check, rh_slab, rh_slab_intersect, rh_sphere, rh_sphere_intersect,
+    rh_status, rh_status_name, rh_triangle, rh_triangle_intersect, rh_vec3, RH_CSG_DIFFERENCE,
+    RH_CSG_INTERSECTION, RH_CSG_LEAF, RH_CSG_UNION, RH_FAMILY_CSG, RH_FAMILY_POLYGON,
+    RH_FAMILY_POLYHEDRON, RH_FLAG_ONE_SIDED, RH_MAX_CSG_LEAVES, RH_MAX_CSG_STEPS,
+    RH_MAX_HULL_POINTS, RH_MAX_MESH_VERTICES, RH_MAX_POLYGON_VERTICES, RH_MAX_POLYHEDRON_PLANES,
+    RH_MAX_SHAPES, RH_SHAPE_BOX, RH_SHAPE_ORIENTED_BOX, RH_SHAPE_PAYLOAD_WORDS, RH_SHAPE_PLANE,
+    RH_SHAPE_SLAB, RH_SHAPE_SPHERE, RH_SHAPE_TRIANGLE,
 };
 use rayhit_fuzz::{check_hit, is_raw_mode, normalise, perpendicular_basis, position3, pow2, Bytes};
 use rayhit_reference::{
@@ -185,18 +243,11 @@ struct Case {
 /// as words read as f32.
 impl core::fmt::Debug for Case {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        let records: Vec<_> = self
-            .records
-            .iter()
-            .map(|r| {
-                // SAFETY: every record the target makes has all its payload
-                // words initialised ([`blank`]).
-                let words = unsafe { r.data.words };
-                (r.tag, r.flags, words.map(f32::from_bits))
-            })
-            .collect();
         f.debug_struct("Case")
-            .field("records (tag, flags, payload)", &records)
+            .field(
+                "records (tag, flags, payload)",
+                &shown_records(&self.records),
+            )
             .field("ray", &self.ray)
             .field("range", &self.range)
             .field("count", &self.count)
@@ -205,6 +256,19 @@ impl core::fmt::Debug for Case {
             .field("out_at", &self.out_at)
             .finish()
     }
+}
+
+/// Records as (tag, flags, payload words read as f32).
+fn shown_records(records: &[rh_shape]) -> Vec<(u32, u32, [f32; RH_SHAPE_PAYLOAD_WORDS])> {
+    records
+        .iter()
+        .map(|r| {
+            // SAFETY: every record the target makes has all its payload
+            // words initialised ([`blank`]).
+            let words = unsafe { r.data.words };
+            (r.tag, r.flags, words.map(f32::from_bits))
+        })
+        .collect()
 }
 
 /// A record with every payload word zero.
@@ -461,7 +525,9 @@ fn decode(data: &[u8]) -> Case {
         ray_at = pointer(2, 16, offset / 3);
         out_at = pointer(4, 32, offset / 9);
     }
-    if fault % 16 == 1 {
+    // The byte's high bits, so that a count fault can come with a pointer
+    // fault and the order of their checks is exercised.
+    if (fault >> 3) % 16 == 1 {
         count = match b.choice(3) {
             0 => RH_MAX_SHAPES + 1,
             1 => usize::MAX,
@@ -857,7 +923,9 @@ fn decode_pointers(data: &[u8]) -> PointerCase {
             };
         }
     }
-    if fault % 16 == 1 {
+    // The byte's high bits, so that a count fault can come with a pointer
+    // fault and the order of their checks is exercised.
+    if (fault >> 3) % 16 == 1 {
         let beyond = |b: &mut Bytes, max: usize| match b.choice(3) {
             0 => max + 1,
             1 => usize::MAX,
@@ -1036,6 +1104,19 @@ impl Valid {
             Valid::Box(b, ..) => b,
             Valid::Slab(s, ..) => s,
             Valid::OrientedBox(o, ..) => o,
+        }
+    }
+
+    /// The solid a CSG leaf reads: every family's but the triangle's (a
+    /// plane's half-space below it, one-sided or not).
+    fn solid(&self) -> Option<&dyn Solid> {
+        match self {
+            Valid::Sphere(s, ..) => Some(s),
+            Valid::Plane(p, _) => Some(p),
+            Valid::Triangle(..) => None,
+            Valid::Box(b, ..) => Some(b),
+            Valid::Slab(s, ..) => Some(s),
+            Valid::OrientedBox(o, ..) => Some(o),
         }
     }
 
@@ -1466,6 +1547,7 @@ fn available(tag: u32) -> bool {
             | RH_SHAPE_ORIENTED_BOX
             | RH_FAMILY_POLYGON
             | RH_FAMILY_POLYHEDRON
+            | RH_FAMILY_CSG
     )
 }
 
@@ -1952,7 +2034,617 @@ fn check_polyhedron(case: &PointerCase, ray: *const rh_ray, out: &mut Out<rh_hit
     );
 }
 
-/// Every input: the mode byte picks the record or the pointer calls.
+// ---- CSG mode ---------------------------------------------------------------
+
+/// The most records a CSG input makes.
+const MAX_CSG_RECORDS: u8 = 20;
+
+/// A decoded CSG-mode input: `rh_csg_intersect` and `rh_csg_check` on the
+/// first `shape_count` records and `step_count` steps (each at most the
+/// array's length, or beyond the call's bound so that it is refused
+/// before it is read).
+#[derive(Clone)]
+struct CsgCase {
+    records: Vec<rh_shape>,
+    steps: Vec<rh_csg_step>,
+    shape_count: usize,
+    step_count: usize,
+    ray: rh_ray,
+    range: Interval,
+    shapes_at: Pointer,
+    steps_at: Pointer,
+    ray_at: Pointer,
+    out_at: Pointer,
+}
+
+impl core::fmt::Debug for CsgCase {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let steps: Vec<_> = self.steps.iter().map(|s| (s.op, s.leaf)).collect();
+        f.debug_struct("CsgCase")
+            .field(
+                "records (tag, flags, payload)",
+                &shown_records(&self.records),
+            )
+            .field("steps (op, leaf)", &steps)
+            .field("shape_count", &self.shape_count)
+            .field("step_count", &self.step_count)
+            .field("ray", &self.ray)
+            .field("range", &self.range)
+            .field("shapes_at", &self.shapes_at)
+            .field("steps_at", &self.steps_at)
+            .field("ray_at", &self.ray_at)
+            .field("out_at", &self.out_at)
+            .finish()
+    }
+}
+
+/// A point in the cube of half-side `r` around `c`.
+fn around(b: &mut Bytes, c: [f64; 3], r: f64) -> [f32; 3] {
+    let o = b.signed3();
+    position3([0, 1, 2].map(|i| c[i] + r * o[i]))
+}
+
+/// A normal from bytes: in [−1, 1]³, as f32 (zero now and then).
+fn csg_normal(b: &mut Bytes) -> Vec3 {
+    Vec3::from(b.signed3().map(|x| x as f32))
+}
+
+/// One record of a CSG input, made around the cluster (centre `c`, size
+/// `r`) so that the solids overlap, and the point a ray may aim at: mostly
+/// valid solids of every family (sphere, box, slab, oriented box, plane
+/// two-sided or, one time in four, one-sided), sometimes a triangle, a raw
+/// or half-raw record, or a solid with flags its family refuses.
+fn csg_record(b: &mut Bytes, c: [f64; 3], r: f64) -> (rh_shape, Option<Vec3>) {
+    let size = |b: &mut Bytes| r * (0.125 + b.unit());
+    match b.choice(32) {
+        29 => {
+            const TAGS: [u32; 9] = [
+                0,
+                RH_SHAPE_SPHERE,
+                RH_SHAPE_PLANE,
+                RH_SHAPE_TRIANGLE,
+                RH_SHAPE_BOX,
+                RH_SHAPE_SLAB,
+                RH_SHAPE_ORIENTED_BOX,
+                RH_FAMILY_CSG,
+                u32::MAX,
+            ];
+            let tag = TAGS[usize::from(b.choice(9))];
+            let mut record = blank(tag, u32::from(b.choice(4)));
+            record.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
+            (record, None)
+        }
+        30 => {
+            let mut record = blank(b.word(), b.word());
+            record.data.words = [(); RH_SHAPE_PAYLOAD_WORDS].map(|()| b.word());
+            (record, None)
+        }
+        27..=28 => {
+            let v = [around(b, c, r), around(b, c, r), around(b, c, r)];
+            let flags = if b.flag() { RH_FLAG_ONE_SIDED } else { 0 };
+            let triangle = rh_triangle {
+                v0: vec3(v[0]),
+                v1: vec3(v[1]),
+                v2: vec3(v[2]),
+            };
+            (rh_shape::triangle(triangle, flags), Some(Vec3::from(v[0])))
+        }
+        kind @ (0..=5 | 31) => {
+            let bad = kind == 31;
+            let centre = around(b, c, r);
+            let radius = size(b) as f32;
+            let mut record = rh_shape::sphere(rh_sphere {
+                centre: vec3(centre),
+                radius,
+            });
+            if bad {
+                record.flags = match b.choice(3) {
+                    0 => RH_FLAG_ONE_SIDED,
+                    1 => 2,
+                    _ => b.word() | (1 << 31),
+                };
+            }
+            (record, Some(Vec3::from(centre)))
+        }
+        6..=10 => {
+            let centre = around(b, c, r).map(f64::from);
+            let flat = usize::from(b.choice(48));
+            let half: [f64; 3] = core::array::from_fn(|i| if i == flat { 0.0 } else { size(b) });
+            let min = position3([0, 1, 2].map(|i| centre[i] - half[i]));
+            let max = position3([0, 1, 2].map(|i| centre[i] + half[i]));
+            let (lo, hi) = (Vec3::from(min), Vec3::from(max));
+            let point = match b.choice(4) {
+                0 => Vec3::new(
+                    if b.flag() { lo.x } else { hi.x },
+                    if b.flag() { lo.y } else { hi.y },
+                    if b.flag() { lo.z } else { hi.z },
+                ),
+                1 => Vec3::new(lo.x, hi.y, (lo.z + hi.z) * 0.5),
+                _ => (lo + hi) * 0.5,
+            };
+            let record = rh_shape::aabb(rh_box {
+                min: vec3(min),
+                max: vec3(max),
+            });
+            (record, Some(point))
+        }
+        11..=14 => {
+            let normal = csg_normal(b);
+            let p0 = Vec3::from(around(b, c, r));
+            let level = normal.dot(p0);
+            let half = size(b) as f32 * rayhit::math::max_abs(normal);
+            let record = rh_shape::slab(rh_slab {
+                normal: vec3(normal.to_array()),
+                lo: level - half,
+                hi: level + half,
+            });
+            (record, Some(p0))
+        }
+        15..=20 => {
+            let centre = around(b, c, r);
+            let half = [(); 3].map(|()| size(b) as f32);
+            let q = [(); 4].map(|()| f32::from(b.byte() as i8));
+            let length = q.iter().map(|x| x * x).sum::<f32>().sqrt();
+            let q = if length == 0.0 {
+                [0.0, 0.0, 0.0, 1.0]
+            } else if b.choice(16) == 15 {
+                // Not normalised, as the bytes are: refused.
+                q.map(|x| x / 127.0)
+            } else {
+                q.map(|x| x / length)
+            };
+            let record = rh_shape::oriented_box(rh_oriented_box {
+                centre: vec3(centre),
+                half_extents: vec3(half),
+                rotation: rh_quat {
+                    x: q[0],
+                    y: q[1],
+                    z: q[2],
+                    w: q[3],
+                },
+            });
+            (record, Some(Vec3::from(centre)))
+        }
+        _ => {
+            let normal = csg_normal(b);
+            let p0 = Vec3::from(around(b, c, r));
+            let plane = rh_plane {
+                a: normal.x,
+                b: normal.y,
+                c: normal.z,
+                d: -normal.dot(p0),
+            };
+            let flags = match b.choice(8) {
+                0..=5 => 0,
+                6 => RH_FLAG_ONE_SIDED,
+                _ => 2 | u32::from(b.choice(2)),
+            };
+            (rh_shape::plane(plane, flags), Some(p0))
+        }
+    }
+}
+
+/// A leaf's record index: in the array (0 for none) thirty-one times in
+/// thirty-two, else at or past its end.
+fn leaf_index(b: &mut Bytes, n: usize) -> u32 {
+    let n = n as u32;
+    match b.choice(32) {
+        31 => match b.choice(3) {
+            0 => n + u32::from(b.choice(4)),
+            1 => u32::MAX,
+            _ => b.word(),
+        },
+        _ => u32::from(b.byte()) % n.max(1),
+    }
+}
+
+/// A random operator step.
+fn operator(b: &mut Bytes) -> rh_csg_step {
+    const OPS: [u32; 3] = [RH_CSG_UNION, RH_CSG_INTERSECTION, RH_CSG_DIFFERENCE];
+    rh_csg_step::operator(OPS[usize::from(b.choice(3))])
+}
+
+/// A well-formed postfix program of `leaves` leaves over `n` records: a
+/// random split, each side's program, an operator.
+fn expression(b: &mut Bytes, leaves: usize, n: usize, out: &mut Vec<rh_csg_step>) {
+    if leaves <= 1 {
+        out.push(rh_csg_step::leaf(leaf_index(b, n)));
+        return;
+    }
+    let left = 1 + usize::from(b.byte()) % (leaves - 1);
+    expression(b, left, n, out);
+    expression(b, leaves - left, n, out);
+    out.push(operator(b));
+}
+
+/// A raw `op`: no step, each known one, past them, or any word.
+fn raw_op(b: &mut Bytes) -> u32 {
+    match b.choice(8) {
+        0 => 0,
+        1..=2 => RH_CSG_LEAF,
+        3 => RH_CSG_UNION,
+        4 => RH_CSG_INTERSECTION,
+        5 => RH_CSG_DIFFERENCE,
+        6 => RH_CSG_DIFFERENCE + 1 + u32::from(b.choice(4)),
+        _ => b.word(),
+    }
+}
+
+/// A raw step: a raw op, and a leaf field that is 0, a small index or any
+/// word.
+fn raw_step(b: &mut Bytes, n: usize) -> rh_csg_step {
+    let op = raw_op(b);
+    let leaf = match b.choice(4) {
+        0 => 0,
+        1..=2 => u32::from(b.byte()) % (n as u32 + 2),
+        _ => b.word(),
+    };
+    rh_csg_step { op, leaf }
+}
+
+/// The program over `n` records: mostly a well-formed expression of 1 to
+/// `RH_MAX_CSG_LEAVES` leaves (one time in sixteen one more, past the leaf
+/// bound), one time in four changed (a step replaced by a raw one, an
+/// operator given a leaf, a step deleted, a leaf or an operator inserted,
+/// the program cut short); else `RH_MAX_CSG_LEAVES` + 1 to + 16 steps,
+/// mostly leaves (past the leaf bound), or 0 to 40 raw steps.
+fn program(b: &mut Bytes, n: usize) -> Vec<rh_csg_step> {
+    match b.choice(16) {
+        0..=11 => {
+            let leaves = match b.choice(16) {
+                0..=7 => 1 + usize::from(b.choice(6)),
+                15 => RH_MAX_CSG_LEAVES + 1,
+                _ => 1 + usize::from(b.choice(RH_MAX_CSG_LEAVES as u8)),
+            };
+            let mut steps = Vec::with_capacity(2 * leaves);
+            expression(b, leaves, n, &mut steps);
+            if b.choice(4) == 3 {
+                for _ in 0..1 + b.choice(3) {
+                    let at = usize::from(b.byte()) % (steps.len() + 1);
+                    match b.choice(6) {
+                        0 if at < steps.len() => steps[at] = raw_step(b, n),
+                        1 if at < steps.len() => {
+                            steps[at] = operator(b);
+                            steps[at].leaf = 1 + u32::from(b.choice(4));
+                        }
+                        2 if at < steps.len() => {
+                            steps.remove(at);
+                        }
+                        3 => steps.insert(at, rh_csg_step::leaf(leaf_index(b, n))),
+                        4 => steps.insert(at, operator(b)),
+                        _ => steps.truncate(at),
+                    }
+                }
+            }
+            steps
+        }
+        12..=13 => {
+            let count = RH_MAX_CSG_LEAVES + 1 + usize::from(b.choice(16));
+            (0..count)
+                .map(|_| match b.choice(8) {
+                    7 => operator(b),
+                    _ => rh_csg_step::leaf(leaf_index(b, n)),
+                })
+                .collect()
+        }
+        _ => {
+            let count = usize::from(b.choice(41));
+            (0..count).map(|_| raw_step(b, n)).collect()
+        }
+    }
+}
+
+fn decode_csg(data: &[u8]) -> CsgCase {
+    let mut b = Bytes::new(data);
+    // Raw rays and ranges one time in four of raw mode: most cases reach
+    // the evaluator.
+    let raw = is_raw_mode(b.byte()) && b.choice(4) == 3;
+    let scale = b.scale();
+    // The cluster the solids are made in.
+    let c = b.signed3().map(|x| x * scale);
+    let r = scale * pow2(-i32::from(b.choice(21))) * (0.5 + 0.5 * b.unit());
+    let n = match b.choice(4) {
+        // 1 to 8, or none (so that zero bytes make one record).
+        0..=2 => usize::from(1 + b.choice(9)) % 9,
+        _ => usize::from(b.choice(MAX_CSG_RECORDS + 1)),
+    };
+    let mut records = Vec::with_capacity(n);
+    let mut points = Vec::with_capacity(n);
+    for _ in 0..n {
+        let (record, point) = csg_record(&mut b, c, r);
+        records.push(record);
+        points.push(point);
+    }
+    let steps = program(&mut b, n);
+
+    // The ray: raw bits in raw mode, else from around the cluster (near,
+    // at its size, or up to 2^23 sizes away), aimed at a leaf's point
+    // (within 2^−m of the size) or the centre, along an axis, or anywhere.
+    let ray = if raw {
+        rh_ray {
+            origin: vec3(b.raw3()),
+            direction: vec3(b.raw3()),
+        }
+    } else {
+        let origin = match b.choice(4) {
+            0..=1 => around(&mut b, c, 4.0 * r),
+            2 => {
+                let far = r * pow2(i32::from(b.choice(24)));
+                around(&mut b, c, far)
+            }
+            _ => around(&mut b, c, 0.25 * r),
+        };
+        let origin = Vec3::from(origin);
+        let mut targets: Vec<Vec3> = steps
+            .iter()
+            .filter(|s| s.op == RH_CSG_LEAF)
+            .filter_map(|s| points.get(s.leaf as usize).copied().flatten())
+            .collect();
+        targets.push(Vec3::from(position3(c)));
+        let direction = match b.choice(4) {
+            0..=1 => {
+                let target = targets[usize::from(b.byte()) % targets.len()];
+                let jitter = r * pow2(-i32::from(b.choice(24)));
+                target + Vec3::from(b.signed3().map(|x| (x * jitter) as f32)) - origin
+            }
+            2 => {
+                let mut axis = [0.0; 3];
+                axis[usize::from(b.choice(3))] = if b.flag() { 1.0 } else { -1.0 };
+                Vec3::from(axis)
+            }
+            _ => Vec3::from(b.signed3().map(|x| x as f32)),
+        };
+        rh_ray {
+            origin: vec3(origin.to_array()),
+            direction: vec3(direction.to_array()),
+        }
+    };
+    let range = if raw {
+        Interval::new(b.raw(), b.raw())
+    } else {
+        b.range(r)
+    };
+
+    let mut at = [Pointer::Valid; 4];
+    let (mut shape_count, mut step_count) = (n, steps.len());
+    let fault = b.byte();
+    if fault.is_multiple_of(8) {
+        let bits = b.byte();
+        let offsets = b.word();
+        for (k, slot) in at.iter_mut().enumerate() {
+            *slot = if bits & (1 << k) != 0 {
+                Pointer::Null
+            } else if bits & (16 << k) != 0 {
+                Pointer::Misaligned((offsets >> (8 * k)) as usize % 3 + 1)
+            } else {
+                Pointer::Valid
+            };
+        }
+    }
+    // From the byte's other bits, so that a count fault and a pointer
+    // fault can meet (the count is checked after the pointers).
+    match (fault >> 3) % 16 {
+        1 => {
+            shape_count = match b.choice(4) {
+                0 => RH_MAX_SHAPES + 1,
+                1 => usize::MAX,
+                2 => RH_MAX_SHAPES + 1 + b.word() as usize,
+                // A prefix of the records: leaves past it are out of range.
+                _ => usize::from(b.byte()) % (n + 1),
+            }
+        }
+        2 => {
+            step_count = match b.choice(4) {
+                0 => RH_MAX_CSG_STEPS + 1,
+                1 => usize::MAX,
+                2 => 0,
+                _ => usize::from(b.byte()) % (steps.len() + 1),
+            }
+        }
+        _ => {}
+    }
+    let [shapes_at, steps_at, ray_at, out_at] = at;
+    CsgCase {
+        records,
+        steps,
+        shape_count,
+        step_count,
+        ray,
+        range,
+        shapes_at,
+        steps_at,
+        ray_at,
+        out_at,
+    }
+}
+
+/// The counts' verdict: the records', then the steps'.
+fn csg_counts(shape_count: usize, step_count: usize) -> Result<(), rh_status> {
+    if shape_count > RH_MAX_SHAPES {
+        Err(RH_ERR_TOO_MANY_SHAPES)
+    } else if step_count == 0 {
+        Err(RH_ERR_CSG_EMPTY)
+    } else if step_count > RH_MAX_CSG_STEPS {
+        Err(RH_ERR_CSG_TOO_MANY_STEPS)
+    } else {
+        Ok(())
+    }
+}
+
+/// The program's verdict after the pointers, counts, range and ray, from
+/// the header's order: every record in index order, each step in order
+/// (its op; for a leaf, its index, the leaf count, a solid), then the
+/// structure by a stack simulated here. The validated records.
+fn csg_program(records: &[rh_shape], steps: &[rh_csg_step]) -> Result<Vec<Valid>, rh_status> {
+    let valid = records
+        .iter()
+        .map(validate)
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut leaves = 0;
+    for step in steps {
+        match (step.op, step.leaf) {
+            (RH_CSG_LEAF, leaf) => {
+                let index = leaf as usize;
+                if index >= records.len() {
+                    return Err(RH_ERR_CSG_LEAF_OUT_OF_RANGE);
+                }
+                if leaves == RH_MAX_CSG_LEAVES {
+                    return Err(RH_ERR_CSG_TOO_MANY_LEAVES);
+                }
+                let record = &records[index];
+                let one_sided =
+                    record.tag == RH_SHAPE_PLANE && record.flags & RH_FLAG_ONE_SIDED != 0;
+                if one_sided || valid[index].solid().is_none() {
+                    return Err(RH_ERR_CSG_NOT_A_SOLID);
+                }
+                leaves += 1;
+            }
+            (RH_CSG_UNION | RH_CSG_INTERSECTION | RH_CSG_DIFFERENCE, 0) => {}
+            _ => return Err(RH_ERR_CSG_UNKNOWN_STEP),
+        }
+    }
+    let mut depth = 0usize;
+    for step in steps {
+        if step.op == RH_CSG_LEAF {
+            depth += 1;
+        } else if depth < 2 {
+            return Err(RH_ERR_CSG_MISSING_OPERAND);
+        } else {
+            depth -= 1;
+        }
+    }
+    if depth != 1 {
+        return Err(RH_ERR_CSG_UNFINISHED);
+    }
+    Ok(valid)
+}
+
+/// What `rh_csg_intersect` must do: the first refusal, or the validated
+/// ray and records.
+fn csg_intersect_oracle(case: &CsgCase) -> Result<(Ray, Vec<Valid>), rh_status> {
+    array_status(case.shapes_at, case.shape_count)?;
+    array_status(case.steps_at, case.step_count)?;
+    pointer_status(case.ray_at)?;
+    pointer_status(case.out_at)?;
+    csg_counts(case.shape_count, case.step_count)?;
+    let ray = range_and_ray(case.range, &case.ray)?;
+    let valid = csg_program(
+        &case.records[..case.shape_count],
+        &case.steps[..case.step_count],
+    )?;
+    Ok((ray, valid))
+}
+
+/// What `rh_csg_check` must return: as `rh_csg_intersect` without the ray,
+/// the range and the output.
+fn csg_check_oracle(case: &CsgCase) -> rh_status {
+    let verdict = (|| {
+        array_status(case.shapes_at, case.shape_count)?;
+        array_status(case.steps_at, case.step_count)?;
+        csg_counts(case.shape_count, case.step_count)?;
+        csg_program(
+            &case.records[..case.shape_count],
+            &case.steps[..case.step_count],
+        )
+    })();
+    verdict.map_or_else(|e| e, |_| RH_OK)
+}
+
+/// rayhit's answer on a valid program, built here from rayhit's types:
+/// `closest_leaf_hit` as the record of the leaf's record index.
+fn csg_expected(
+    case: &CsgCase,
+    ray: &Ray,
+    valid: &[Valid],
+    shown: &dyn core::fmt::Debug,
+) -> Option<rh_hit> {
+    let steps = &case.steps[..case.step_count];
+    let program: Vec<Step<'_>> = steps
+        .iter()
+        .map(|s| match s.op {
+            RH_CSG_LEAF => Step::Leaf(valid[s.leaf as usize].solid().expect("a solid leaf")),
+            RH_CSG_UNION => Step::Union,
+            RH_CSG_INTERSECTION => Step::Intersection,
+            _ => Step::Difference,
+        })
+        .collect();
+    let csg = match Csg::<RH_MAX_CSG_STEPS, RH_MAX_CSG_STEPS>::new(&program) {
+        Ok(csg) => csg,
+        Err(e) => panic!("Csg::new refuses {e:?} a program the oracle passed: {shown:?}"),
+    };
+    csg.closest_leaf_hit(ray, case.range)
+        .map(|h| expected_hit(h.hit, ray, steps[h.leaf].leaf as usize))
+}
+
+/// Every CSG-mode invariant of the module docs on one case.
+fn check_csg(case: &CsgCase) {
+    let shown = case;
+    let range = case.range;
+    let (shapes, _shape_memory) = place_slice(&case.records, case.shapes_at);
+    let (steps, _step_memory) = place_slice(&case.steps, case.steps_at);
+    let mut ray_buffer = Aligned([0u8; size_of::<rh_ray>() + 4]);
+    let ray = place(&case.ray, case.ray_at, &mut ray_buffer);
+
+    let oracle = csg_intersect_oracle(case);
+    let answer = oracle
+        .as_ref()
+        .map(|(ray, valid)| csg_expected(case, ray, valid, &shown))
+        .map_err(|e| *e);
+    let mut out = Out::new(case.out_at);
+    // SAFETY: each non-NULL, aligned pointer points to what the call reads
+    // or writes: the records and steps (a count beyond an array is beyond
+    // the call's bound, refused before it is read), the ray, the output.
+    let status = unsafe {
+        rh_csg_intersect(
+            shapes,
+            case.shape_count,
+            steps,
+            case.step_count,
+            ray,
+            range.min,
+            range.max,
+            out.pointer(),
+        )
+    };
+    check_answer("rh_csg_intersect", &shown, status, &out, answer, |hit| {
+        let (ray, valid) = oracle.as_ref().expect("RH_OK only on valid input");
+        let index = hit.shape as usize;
+        assert!(
+            case.steps[..case.step_count]
+                .iter()
+                .any(|s| s.op == RH_CSG_LEAF && s.leaf == hit.shape),
+            "rh_csg_intersect: hit record {index} is no leaf's on {shown:?}"
+        );
+        let shape = &valid[index];
+        check_invariants("rh_csg_intersect", &shown, ray, hit, range, |p| {
+            shape.distance(p)
+        });
+    });
+
+    // rh_csg_check: its own oracle, and the intersect's status on the
+    // same program when the ray's checks pass.
+    // SAFETY: as for rh_csg_intersect.
+    let checked = unsafe { rh_csg_check(shapes, case.shape_count, steps, case.step_count) };
+    check_named("rh_csg_check", checked);
+    assert_eq!(
+        checked,
+        csg_check_oracle(case),
+        "rh_csg_check: wrong status on {shown:?}"
+    );
+    let ray_ok = case.ray_at == Pointer::Valid
+        && case.out_at == Pointer::Valid
+        && range_and_ray(range, &case.ray).is_ok();
+    if ray_ok {
+        let want = if status.is_error() { status } else { RH_OK };
+        assert_eq!(
+            checked, want,
+            "rh_csg_check disagrees with rh_csg_intersect's {status:?} on {shown:?}"
+        );
+    }
+}
+
+/// Every input: the mode byte picks the record, the CSG or the pointer
+/// calls.
 fn check_input(data: &[u8]) {
     for tag in (0..=9).chain([u32::MAX]) {
         assert_eq!(
@@ -1961,10 +2653,10 @@ fn check_input(data: &[u8]) {
             "rh_family_available({tag})"
         );
     }
-    if data.first().is_some_and(|&mode| mode >= 192) {
-        check_pointers(&decode_pointers(data));
-    } else {
-        check(&decode(data));
+    match data.first() {
+        Some(192..) => check_pointers(&decode_pointers(data)),
+        Some(160..=191) => check_csg(&decode_csg(data)),
+        _ => check(&decode(data)),
     }
 }
 
