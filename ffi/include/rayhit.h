@@ -174,8 +174,9 @@
 #define RH_CSG_INTERSECTION 3
 
 /**
- * Step `op`: pop b, then a, and push a − b (inside a, outside b; b's
- * surfaces are hit from its inside, their normals turned inward).
+ * Step `op`: pop b, then a, and push a − b (inside a, outside b; where
+ * b's surface bounds the result, a hit's normal is b's turned inward,
+ * which is the result's outward normal).
  */
 #define RH_CSG_DIFFERENCE 4
 

@@ -45,8 +45,9 @@ pub const RH_CSG_UNION: u32 = 2;
 /// Step `op`: pop b, then a, and push a ∩ b (inside both).
 pub const RH_CSG_INTERSECTION: u32 = 3;
 
-/// Step `op`: pop b, then a, and push a − b (inside a, outside b; b's
-/// surfaces are hit from its inside, their normals turned inward).
+/// Step `op`: pop b, then a, and push a − b (inside a, outside b; where
+/// b's surface bounds the result, a hit's normal is b's turned inward,
+/// which is the result's outward normal).
 pub const RH_CSG_DIFFERENCE: u32 = 4;
 
 /// One step of a CSG program: an operator (`leaf` must then be 0), or a
