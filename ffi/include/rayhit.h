@@ -151,9 +151,9 @@
  * it holds every leaf's validated solid (up to 152 bytes, an oriented box),
  * the program with its subtree bounds, and the single-hit evaluator's
  * recursion, one frame per level of the tree. Measured on the Cortex-M4F
- * (the C firmware's stack paint): `rh_csg_intersect` takes 6,112 bytes
- * at capacity with the tree 8 levels deep, 5,216 with it balanced, 4,244
- * for two leaves; `rh_csg_check` 3,592. (At 16 leaves it took 10,664.)
+ * (the C firmware's stack paint): `rh_csg_intersect` takes 6,128 bytes
+ * at capacity with the tree 8 levels deep, 5,232 with it balanced, 4,260
+ * for two leaves; `rh_csg_check` 3,608. (At 16 leaves it took 10,664.)
  */
 #define RH_MAX_CSG_LEAVES 8
 

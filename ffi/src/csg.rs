@@ -11,9 +11,9 @@
 use crate::query::{check_array, check_count, check_pointer, range_and_ray, respond};
 #[cfg(feature = "csg")]
 use crate::query::{shape_slice, slice_of};
-use crate::record::{rh_hit, rh_ray, rh_shape};
 #[cfg(feature = "csg")]
-use crate::record::{Shape, RH_FLAG_ONE_SIDED, RH_SHAPE_PLANE};
+use crate::record::Shape;
+use crate::record::{rh_hit, rh_ray, rh_shape};
 use crate::status::rh_status::{self, *};
 
 /// The family of CSG programs, for `rh_family_available`. A program is not
@@ -30,9 +30,9 @@ pub const RH_MAX_CSG_STEPS: usize = 16;
 /// it holds every leaf's validated solid (up to 152 bytes, an oriented box),
 /// the program with its subtree bounds, and the single-hit evaluator's
 /// recursion, one frame per level of the tree. Measured on the Cortex-M4F
-/// (the C firmware's stack paint): `rh_csg_intersect` takes 6,112 bytes
-/// at capacity with the tree 8 levels deep, 5,216 with it balanced, 4,244
-/// for two leaves; `rh_csg_check` 3,592. (At 16 leaves it took 10,664.)
+/// (the C firmware's stack paint): `rh_csg_intersect` takes 6,128 bytes
+/// at capacity with the tree 8 levels deep, 5,232 with it balanced, 4,260
+/// for two leaves; `rh_csg_check` 3,608. (At 16 leaves it took 10,664.)
 pub const RH_MAX_CSG_LEAVES: usize = 8;
 
 /// Step `op`: push the solid of `shapes[leaf]`. Tag 0 is no step, so a
@@ -134,9 +134,7 @@ unsafe fn with_program<R>(
                 let slot = leaves.get_mut(count).ok_or(RH_ERR_CSG_TOO_MANY_LEAVES)?;
                 // SAFETY: forwarded; this record passed above.
                 let shape = unsafe { record.validate() }?;
-                let one_sided =
-                    record.tag == RH_SHAPE_PLANE && record.flags & RH_FLAG_ONE_SIDED != 0;
-                if one_sided || shape.as_solid().is_none() {
+                if shape.as_solid().is_none() {
                     return Err(RH_ERR_CSG_NOT_A_SOLID);
                 }
                 *slot = Some(shape);

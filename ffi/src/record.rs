@@ -747,16 +747,18 @@ impl Shape {
 }
 
 impl Shape {
-    /// The shape as a solid for a CSG leaf, `None` for a triangle (which
-    /// encloses nothing). A plane is its half-space below; the caller
-    /// refuses a one-sided one, whose culled face has no inside.
+    /// The shape as a solid for a CSG leaf: `None` for a triangle (which
+    /// encloses nothing) and a one-sided plane (whose culled face has no
+    /// inside). A two-sided plane is its half-space below.
     #[cfg(feature = "csg")]
     pub(crate) fn as_solid(&self) -> Option<&dyn rayhit::Solid> {
         match *self {
             #[cfg(feature = "sphere")]
             Shape::Sphere(ref s) => Some(s),
             #[cfg(feature = "plane")]
-            Shape::Plane(ref p) => Some(p),
+            Shape::Plane(ref p) if !p.is_one_sided() => Some(p),
+            #[cfg(feature = "plane")]
+            Shape::Plane(_) => None,
             #[cfg(feature = "triangle")]
             Shape::Triangle(_) => None,
             #[cfg(feature = "box")]

@@ -3373,16 +3373,8 @@ void rh_check_statuses(rh_tally *t)
 
 /* ---- the vectors ------------------------------------------------------------ */
 
-/* Compares a returned status and hit with rayhit's answer, bit for bit. */
-static void compare(rh_tally *t, size_t index, const char *call, rh_status got,
-                    const rh_hit *hit, const rh_vec_answer *want, rh_status want_status)
+int rh_vec_hit_matches(const rh_hit *hit, const rh_vec_answer *want, char *detail, size_t size)
 {
-    char what[96];
-    snprintf(what, sizeof what, "vector %lu, %s", (unsigned long)index, call);
-    STATUS(t, got, want_status, what);
-    if (got != RH_OK || want_status != RH_OK) {
-        return;
-    }
     int same = to_bits(hit->t) == want->t && to_bits(hit->point.x) == want->point[0] &&
                to_bits(hit->point.y) == want->point[1] &&
                to_bits(hit->point.z) == want->point[2] &&
@@ -3390,10 +3382,9 @@ static void compare(rh_tally *t, size_t index, const char *call, rh_status got,
                to_bits(hit->normal.y) == want->normal[1] &&
                to_bits(hit->normal.z) == want->normal[2] && to_bits(hit->error) == want->error &&
                hit->shape == want->shape && (uint32_t)hit->entering == want->entering;
-    char detail[256];
     detail[0] = '\0';
     if (!same) {
-        snprintf(detail, sizeof detail,
+        snprintf(detail, size,
                  "got t %08lx p %08lx %08lx %08lx n %08lx %08lx %08lx e %08lx shape %lu in %d, "
                  "want t %08lx p %08lx %08lx %08lx n %08lx %08lx %08lx e %08lx shape %lu in %lu",
                  (unsigned long)to_bits(hit->t), (unsigned long)to_bits(hit->point.x),
@@ -3407,6 +3398,21 @@ static void compare(rh_tally *t, size_t index, const char *call, rh_status got,
                  (unsigned long)want->error, (unsigned long)want->shape,
                  (unsigned long)want->entering);
     }
+    return same;
+}
+
+/* Compares a returned status and hit with rayhit's answer, bit for bit. */
+static void compare(rh_tally *t, size_t index, const char *call, rh_status got,
+                    const rh_hit *hit, const rh_vec_answer *want, rh_status want_status)
+{
+    char what[96];
+    snprintf(what, sizeof what, "vector %lu, %s", (unsigned long)index, call);
+    STATUS(t, got, want_status, what);
+    if (got != RH_OK || want_status != RH_OK) {
+        return;
+    }
+    char detail[256];
+    int same = rh_vec_hit_matches(hit, want, detail, sizeof detail);
     tally(t, same, __LINE__, what, detail);
 }
 

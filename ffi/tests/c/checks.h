@@ -70,6 +70,11 @@ typedef struct rh_tally {
  * status names and a few exact answers. */
 void rh_check_statuses(rh_tally *tally);
 
+/* Whether `hit` has every bit of `want` (t, point, normal, error bound,
+ * shape, entering); if not, writes both to `detail` (`size` bytes), else
+ * an empty string there. */
+int rh_vec_hit_matches(const rh_hit *hit, const rh_vec_answer *want, char *detail, size_t size);
+
 /* Every test vector through rh_intersect, rh_any_hit and the one-shape
  * calls, compared bit for bit with rayhit's answers. */
 void rh_check_vectors(rh_tally *tally);

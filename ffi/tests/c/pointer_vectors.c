@@ -84,26 +84,7 @@ static void compare(rh_tally *t, const char *what, size_t index, rh_status got, 
               "out_hit written without RH_OK");
         return;
     }
-    int same = to_bits(h->t) == a->t && to_bits(h->point.x) == a->point[0] &&
-               to_bits(h->point.y) == a->point[1] && to_bits(h->point.z) == a->point[2] &&
-               to_bits(h->normal.x) == a->normal[0] && to_bits(h->normal.y) == a->normal[1] &&
-               to_bits(h->normal.z) == a->normal[2] && to_bits(h->error) == a->error &&
-               h->shape == a->shape && (uint32_t)h->entering == a->entering;
-    detail[0] = '\0';
-    if (!same) {
-        snprintf(detail, sizeof detail,
-                 "got t %08lx p %08lx %08lx %08lx n %08lx %08lx %08lx e %08lx shape %lu in %d, "
-                 "want t %08lx p %08lx %08lx %08lx n %08lx %08lx %08lx e %08lx shape %lu in %lu",
-                 (unsigned long)to_bits(h->t), (unsigned long)to_bits(h->point.x),
-                 (unsigned long)to_bits(h->point.y), (unsigned long)to_bits(h->point.z),
-                 (unsigned long)to_bits(h->normal.x), (unsigned long)to_bits(h->normal.y),
-                 (unsigned long)to_bits(h->normal.z), (unsigned long)to_bits(h->error),
-                 (unsigned long)h->shape, h->entering, (unsigned long)a->t,
-                 (unsigned long)a->point[0], (unsigned long)a->point[1],
-                 (unsigned long)a->point[2], (unsigned long)a->normal[0],
-                 (unsigned long)a->normal[1], (unsigned long)a->normal[2],
-                 (unsigned long)a->error, (unsigned long)a->shape, (unsigned long)a->entering);
-    }
+    int same = rh_vec_hit_matches(h, a, detail, sizeof detail);
     check(t, same, what, index, detail);
 }
 

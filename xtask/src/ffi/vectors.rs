@@ -172,37 +172,52 @@ impl Shape {
     /// rayhit's validated shape; every scene shape must be valid.
     fn surface(&self) -> Result<Box<dyn Surface>, String> {
         Ok(match *self {
-            Shape::Sphere { centre, radius } => Box::new(
-                Sphere::new(Vec3::from(centre), radius)
-                    .map_err(|e| format!("test sphere {centre:?} r {radius}: {e}"))?,
-            ),
             Shape::Plane {
                 coefficients: [a, b, c, d],
-                one_sided,
-            } => {
-                let plane = Plane::new(a, b, c, d)
-                    .map_err(|e| format!("test plane {:?}: {e}", [a, b, c, d]))?;
-                Box::new(if one_sided { plane.one_sided() } else { plane })
-            }
+                one_sided: true,
+            } => Box::new(
+                Plane::new(a, b, c, d)
+                    .map_err(|e| format!("plane {:?}: {e}", [a, b, c, d]))?
+                    .one_sided(),
+            ),
             Shape::Triangle {
                 vertices: [v0, v1, v2],
                 one_sided,
             } => {
                 let triangle = Triangle::new(v0.into(), v1.into(), v2.into())
-                    .map_err(|e| format!("test triangle {:?}: {e}", [v0, v1, v2]))?;
+                    .map_err(|e| format!("triangle {:?}: {e}", [v0, v1, v2]))?;
                 Box::new(if one_sided {
                     triangle.one_sided()
                 } else {
                     triangle
                 })
             }
+            _ => Box::new(SolidSurface(self.solid()?)),
+        })
+    }
+
+    /// rayhit's validated solid, also a CSG program's leaf: every shape
+    /// but a triangle or a one-sided plane, as `ffi/src/record.rs`
+    /// validates it.
+    fn solid(&self) -> Result<Box<dyn Solid>, String> {
+        Ok(match *self {
+            Shape::Sphere { centre, radius } => Box::new(
+                Sphere::new(Vec3::from(centre), radius)
+                    .map_err(|e| format!("sphere {centre:?} r {radius}: {e}"))?,
+            ),
+            Shape::Plane {
+                coefficients: [a, b, c, d],
+                one_sided: false,
+            } => Box::new(
+                Plane::new(a, b, c, d).map_err(|e| format!("plane {:?}: {e}", [a, b, c, d]))?,
+            ),
             Shape::Box { min, max } => Box::new(
                 Aabb::new(min.into(), max.into())
-                    .map_err(|e| format!("test box {min:?} {max:?}: {e}"))?,
+                    .map_err(|e| format!("box {min:?} {max:?}: {e}"))?,
             ),
             Shape::Slab { normal, lo, hi } => Box::new(
                 Slab::new(normal.into(), lo, hi)
-                    .map_err(|e| format!("test slab {normal:?} {lo} {hi}: {e}"))?,
+                    .map_err(|e| format!("slab {normal:?} {lo} {hi}: {e}"))?,
             ),
             Shape::OrientedBox {
                 centre,
@@ -210,8 +225,9 @@ impl Shape {
                 rotation: [x, y, z, w],
             } => Box::new(
                 Instance::oriented_box(centre.into(), half.into(), Quat::from_xyzw(x, y, z, w))
-                    .map_err(|e| format!("test oriented box {centre:?} {half:?}: {e}"))?,
+                    .map_err(|e| format!("oriented box {centre:?} {half:?}: {e}"))?,
             ),
+            _ => return Err("a shape that is not a solid".into()),
         })
     }
 
@@ -328,6 +344,25 @@ impl Shape {
             }
             _ => self.target(Vec3::ZERO, rng),
         }
+    }
+}
+
+/// A solid as a surface: its three queries, forwarded. (Trait upcasting,
+/// `Box<dyn Solid>` as `Box<dyn Surface>`, needs Rust 1.86; the workspace
+/// declares 1.85.)
+struct SolidSurface(Box<dyn Solid>);
+
+impl Surface for SolidSurface {
+    fn closest_hit(&self, ray: &Ray, range: Interval) -> Option<Hit> {
+        self.0.closest_hit(ray, range)
+    }
+
+    fn any_hit(&self, ray: &Ray, range: Interval) -> bool {
+        self.0.any_hit(ray, range)
+    }
+
+    fn bounds(&self) -> rayhit::Bounds {
+        self.0.bounds()
     }
 }
 
@@ -1764,42 +1799,6 @@ const MAX_CSG_LEAVES: usize = 8;
 
 /// The C API's program type, as `ffi/src/csg.rs` declares it.
 type CsgProgram<'a> = Csg<'a, MAX_CSG_STEPS, MAX_CSG_STEPS>;
-
-impl Shape {
-    /// rayhit's validated solid (a leaf of a program): every shape but a
-    /// triangle, as `ffi/src/record.rs` validates it.
-    fn solid(&self) -> Result<Box<dyn Solid>, String> {
-        Ok(match *self {
-            Shape::Sphere { centre, radius } => Box::new(
-                Sphere::new(Vec3::from(centre), radius)
-                    .map_err(|e| format!("csg sphere {centre:?} r {radius}: {e}"))?,
-            ),
-            Shape::Plane {
-                coefficients: [a, b, c, d],
-                one_sided: false,
-            } => Box::new(
-                Plane::new(a, b, c, d).map_err(|e| format!("csg plane {:?}: {e}", [a, b, c, d]))?,
-            ),
-            Shape::Box { min, max } => Box::new(
-                Aabb::new(min.into(), max.into())
-                    .map_err(|e| format!("csg box {min:?} {max:?}: {e}"))?,
-            ),
-            Shape::Slab { normal, lo, hi } => Box::new(
-                Slab::new(normal.into(), lo, hi)
-                    .map_err(|e| format!("csg slab {normal:?} {lo} {hi}: {e}"))?,
-            ),
-            Shape::OrientedBox {
-                centre,
-                half,
-                rotation: [x, y, z, w],
-            } => Box::new(
-                Instance::oriented_box(centre.into(), half.into(), Quat::from_xyzw(x, y, z, w))
-                    .map_err(|e| format!("csg oriented box {centre:?} {half:?}: {e}"))?,
-            ),
-            _ => return Err("a CSG leaf that is not a solid".into()),
-        })
-    }
-}
 
 /// A CSG program of the vectors: its records, its steps as the C API's
 /// `{op, leaf}`, where its rays start, and how many.

@@ -192,6 +192,27 @@ static size_t balanced_tree(void)
     return n;
 }
 
+/* What the measurements found: every figure plausible (the 1 KiB check
+ * within a word or so of 1 KiB, every other figure non-zero), and every
+ * measured call answering RH_OK. */
+typedef struct stack_checks {
+    int measured;
+    int answered;
+} stack_checks;
+
+/* Measures `call`'s stack, prints it as "stack: <name> N bytes (<what>;
+ * <status>)" and records its figure and status in `c`. */
+static void report_stack(stack_checks *c, const char *name, const char *what,
+                         void (*call)(void))
+{
+    size_t used = stack_used(call);
+    rh_status status = stack_status;
+    printf("stack: %s %lu bytes (%s; %s)\n", name, (unsigned long)used, what,
+           rh_status_name(status));
+    c->measured &= used > 0;
+    c->answered &= status == RH_OK;
+}
+
 static void measure_stack(rh_tally *t)
 {
     static const rh_plane planes[6] = {{-1, 0, 0, -1}, {1, 0, 0, -1}, {0, -1, 0, -1},
@@ -240,102 +261,60 @@ static void measure_stack(rh_tally *t)
 
     size_t kib = stack_used(call_kib);
     printf("stack: a 1 KiB local array %lu bytes (the measurement's check)\n", (unsigned long)kib);
+    stack_checks c = {kib >= 1024 && kib < 1024 + 64, 1};
 
     /* The mixed leaves (4 oriented boxes): right-deep, left-deep, balanced. */
     capacity_leaves(0);
     stack_step_count = right_deep();
-    size_t deep = stack_used(call_csg);
-    rh_status deep_status = stack_status;
-    size_t check = stack_used(call_csg_check);
-    rh_status check_status = stack_status;
+    report_stack(&c, "rh_csg_intersect",
+                 "8 leaves, 4 oriented boxes, 15 steps, right-deep, 8 levels", call_csg);
+    report_stack(&c, "rh_csg_check", "the right-deep program, 4 oriented boxes", call_csg_check);
     stack_step_count = left_deep();
-    size_t chain = stack_used(call_csg);
-    rh_status chain_status = stack_status;
+    report_stack(&c, "rh_csg_intersect", "the same leaves, a left-deep chain, 8 levels", call_csg);
     stack_step_count = balanced_tree();
-    size_t balanced = stack_used(call_csg);
-    rh_status balanced_status =
-        stack_step_count == 2 * RH_MAX_CSG_LEAVES - 1 ? stack_status : RH_ERR_CSG_UNFINISHED;
+    c.answered &= stack_step_count == 2 * RH_MAX_CSG_LEAVES - 1;
+    report_stack(&c, "rh_csg_intersect", "the same leaves, a balanced tree, 4 levels", call_csg);
     /* rh_intersect over the same 8 records. */
-    size_t scene = stack_used(call_intersect);
-    rh_status scene_status = stack_status;
+    report_stack(&c, "rh_intersect", "the 8 mixed records", call_intersect);
 
     /* All 8 leaves oriented boxes: right-deep and left-deep. */
     capacity_leaves(1);
     stack_step_count = right_deep();
-    size_t deep_obb = stack_used(call_csg);
-    rh_status deep_obb_status = stack_status;
-    size_t check_obb = stack_used(call_csg_check);
-    rh_status check_obb_status = stack_status;
+    report_stack(&c, "rh_csg_intersect", "8 oriented boxes, 15 steps, right-deep, 8 levels",
+                 call_csg);
+    report_stack(&c, "rh_csg_check", "the right-deep program, 8 oriented boxes", call_csg_check);
     stack_step_count = left_deep();
-    size_t chain_obb = stack_used(call_csg);
-    rh_status chain_obb_status = stack_status;
+    report_stack(&c, "rh_csg_intersect", "8 oriented boxes, a left-deep chain, 8 levels",
+                 call_csg);
 
     /* The small program. */
     stack_shapes = small_shapes;
     stack_shape_count = 2;
     stack_steps = small_steps;
     stack_step_count = 3;
-    size_t small = stack_used(call_csg);
-    rh_status small_status = stack_status;
+    report_stack(&c, "rh_csg_intersect", "a box minus a ball, 2 leaves, 3 steps", call_csg);
 
     /* The polyhedra. */
-    rh_status built = rh_polyhedron_build(planes, 6, &crate);
-    rh_status prism_built = rh_polyhedron_build(prism_planes, RH_MAX_POLYHEDRON_PLANES, &prism);
+    c.answered &= rh_polyhedron_build(planes, 6, &crate) == RH_OK;
+    c.answered &= rh_polyhedron_build(prism_planes, RH_MAX_POLYHEDRON_PLANES, &prism) == RH_OK;
     stack_polyhedron = &crate;
     stack_ray.origin.x = 0.0f;
     stack_ray.origin.y = 0.0f;
     stack_ray.origin.z = 0.0f;
     stack_ray.direction.x = 0.0f;
     stack_ray.direction.z = 1.0f;
-    size_t polyhedron = stack_used(call_polyhedron);
-    rh_status polyhedron_status = stack_status;
+    report_stack(&c, "rh_polyhedron_intersect", "6 planes", call_polyhedron);
     stack_polyhedron = &prism;
-    size_t polyhedron32 = stack_used(call_polyhedron);
-    rh_status polyhedron32_status = stack_status;
+    report_stack(&c, "rh_polyhedron_intersect", "32 planes", call_polyhedron);
 
-    printf("stack: rh_csg_intersect %lu bytes (8 leaves, 4 oriented boxes, 15 steps, right-deep, "
-           "8 levels; %s)\n",
-           (unsigned long)deep, rh_status_name(deep_status));
-    printf("stack: rh_csg_intersect %lu bytes (the same leaves, a left-deep chain, 8 levels; "
-           "%s)\n",
-           (unsigned long)chain, rh_status_name(chain_status));
-    printf("stack: rh_csg_intersect %lu bytes (the same leaves, a balanced tree, 4 levels; %s)\n",
-           (unsigned long)balanced, rh_status_name(balanced_status));
-    printf("stack: rh_csg_intersect %lu bytes (8 oriented boxes, 15 steps, right-deep, 8 levels; "
-           "%s)\n",
-           (unsigned long)deep_obb, rh_status_name(deep_obb_status));
-    printf("stack: rh_csg_intersect %lu bytes (8 oriented boxes, a left-deep chain, 8 levels; "
-           "%s)\n",
-           (unsigned long)chain_obb, rh_status_name(chain_obb_status));
-    printf("stack: rh_csg_intersect %lu bytes (a box minus a ball, 2 leaves, 3 steps; %s)\n",
-           (unsigned long)small, rh_status_name(small_status));
-    printf("stack: rh_csg_check %lu bytes (the right-deep program, 4 oriented boxes; %s)\n",
-           (unsigned long)check, rh_status_name(check_status));
-    printf("stack: rh_csg_check %lu bytes (the right-deep program, 8 oriented boxes; %s)\n",
-           (unsigned long)check_obb, rh_status_name(check_obb_status));
-    printf("stack: rh_intersect %lu bytes (the 8 mixed records; %s)\n", (unsigned long)scene,
-           rh_status_name(scene_status));
-    printf("stack: rh_polyhedron_intersect %lu bytes (6 planes; %s)\n",
-           (unsigned long)polyhedron, rh_status_name(polyhedron_status));
-    printf("stack: rh_polyhedron_intersect %lu bytes (32 planes; %s)\n",
-           (unsigned long)polyhedron32, rh_status_name(polyhedron32_status));
-
-    int ok = kib >= 1024 && kib < 1024 + 64 && deep > 0 && chain > 0 && balanced > 0 &&
-             deep_obb > 0 && chain_obb > 0 && small > 0 && check > 0 && check_obb > 0 &&
-             scene > 0 && polyhedron > 0 && polyhedron32 > 0;
-    t->passed += ok;
-    t->failed += !ok;
-    if (!ok) {
+    t->passed += c.measured;
+    t->failed += !c.measured;
+    if (!c.measured) {
         printf("FAIL main.c: a stack measurement failed\n");
     }
-    int answered = deep_status == RH_OK && chain_status == RH_OK && balanced_status == RH_OK &&
-                   deep_obb_status == RH_OK && chain_obb_status == RH_OK &&
-                   small_status == RH_OK && check_status == RH_OK && check_obb_status == RH_OK &&
-                   scene_status == RH_OK && built == RH_OK && polyhedron_status == RH_OK &&
-                   prism_built == RH_OK && polyhedron32_status == RH_OK;
-    t->passed += answered;
-    t->failed += !answered;
-    if (!answered) {
+    t->passed += c.answered;
+    t->failed += !c.answered;
+    if (!c.answered) {
         printf("FAIL main.c: a measured call did not answer RH_OK\n");
     }
 }
